@@ -149,7 +149,8 @@ std::vector<double> overlapping_sums(const OverlapJob& job, std::span<const long
   const long long block = std::max<long long>(64, opt.block_points);
   double work_total = 0.0, work_done = 0.0;
   for (const auto& g : groups) work_total += static_cast<double>(g.second - g.first);
-  for (const auto& [g0, g1] : groups) {
+  for (const auto& group : groups) {
+    const std::size_t g0 = group.first, g1 = group.second;  // named copies: lambdas may capture them
     const long long kmax = overlap_terms(job, ms[order[g0]]);  // the smallest factor has the most terms
     detail::run_parallel(threads, [&](int t) {
       const long long k0 = kmax * t / threads, k1 = kmax * (t + 1) / threads;

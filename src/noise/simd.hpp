@@ -1,5 +1,6 @@
 #pragma once
-// Internal: 4-wide double vectors (GCC/Clang vector extensions; the compiler maps them to
+// Internal: 4-wide double vectors (vector extensions and __builtin_shufflevector, which GCC >= 12
+// and Clang both have; the compiler maps them to
 // AVX2, SSE2 or scalar code) and the few lane operations the kernels need.
 #include <cstring>
 
@@ -10,7 +11,6 @@
 namespace imualign::noise::detail {
 
 typedef double v4d __attribute__((vector_size(32)));
-typedef long long v4i __attribute__((vector_size(32)));
 
 // Unaligned load of a vector type V from consecutive doubles.
 template <class V>
@@ -27,25 +27,24 @@ template <class V>
 // Inclusive prefix sum of the four lanes: {a, a+b, a+b+c, a+b+c+d}.
 [[gnu::always_inline]] inline v4d prefix4(v4d v) {
   const v4d zero = {0, 0, 0, 0};
-  v = v + __builtin_shuffle(v, zero, v4i{4, 0, 1, 2});
-  v = v + __builtin_shuffle(v, zero, v4i{4, 5, 0, 1});
+  v = v + __builtin_shufflevector(v, zero, 4, 0, 1, 2);
+  v = v + __builtin_shufflevector(v, zero, 4, 5, 0, 1);
   return v;
 }
-[[gnu::always_inline]] inline v4d broadcast_last(v4d v) { return __builtin_shuffle(v, v4i{3, 3, 3, 3}); }
+[[gnu::always_inline]] inline v4d broadcast_last(v4d v) { return __builtin_shufflevector(v, v, 3, 3, 3, 3); }
 
 // 8-wide versions for the MDEV scan (one AVX-512 register, two AVX2 registers otherwise).
 typedef double v8d __attribute__((vector_size(64)));
-typedef long long v8i __attribute__((vector_size(64)));
 [[gnu::always_inline]] inline v8d load8(const double* p) { return load<v8d>(p); }
 [[gnu::always_inline]] inline v8d splat8(double s) { return v8d{s, s, s, s, s, s, s, s}; }
 // Exclusive prefix {0, a, a+b, ...} and the lane total, in three shift-and-add steps.
 [[gnu::always_inline]] inline v8d exclusive_prefix8(v8d v, v8d& total) {
   const v8d zero = splat8(0.0);
-  v8d p = v + __builtin_shuffle(v, zero, v8i{8, 0, 1, 2, 3, 4, 5, 6});
-  p = p + __builtin_shuffle(p, zero, v8i{8, 9, 0, 1, 2, 3, 4, 5});
-  p = p + __builtin_shuffle(p, zero, v8i{8, 9, 10, 11, 0, 1, 2, 3});
-  total = __builtin_shuffle(p, v8i{7, 7, 7, 7, 7, 7, 7, 7});
-  return __builtin_shuffle(p, zero, v8i{8, 0, 1, 2, 3, 4, 5, 6});
+  v8d p = v + __builtin_shufflevector(v, zero, 8, 0, 1, 2, 3, 4, 5, 6);
+  p = p + __builtin_shufflevector(p, zero, 8, 9, 0, 1, 2, 3, 4, 5);
+  p = p + __builtin_shufflevector(p, zero, 8, 9, 10, 11, 0, 1, 2, 3);
+  total = __builtin_shufflevector(p, p, 7, 7, 7, 7, 7, 7, 7, 7);
+  return __builtin_shufflevector(p, zero, 8, 0, 1, 2, 3, 4, 5, 6);
 }
 
 }  // namespace imualign::noise::detail
