@@ -7,6 +7,7 @@
 #include "bindings.hpp"
 #include "imualign/calib/rate_table.hpp"
 #include "imualign/core/decomposition.hpp"
+#include "imualign/core/residual_check.hpp"
 #include "imualign/core/sensor_model.hpp"
 #include "imualign/core/units.hpp"
 #include "imualign/io/atomic_file.hpp"
@@ -86,6 +87,14 @@ void bind_core(py::module_& m) {
       .def_readwrite("rotation_vector_rad", &calib::DecompositionSigma::rotation_vector_rad)
       .def_readwrite("axis_to_frame_rad", &calib::DecompositionSigma::axis_to_frame_rad)
       .def_readwrite("phi_rad", &calib::DecompositionSigma::phi_rad);
+  py::class_<ResidualCheck>(m, "ResidualCheck", "chi-squared of the residuals against the noise known before the fit")
+      .def_readonly("tested", &ResidualCheck::tested)
+      .def_readonly("chi2", &ResidualCheck::chi2)
+      .def_readonly("dof", &ResidualCheck::dof)
+      .def_readonly("p_value", &ResidualCheck::p_value)
+      .def_readonly("suspect", &ResidualCheck::suspect)
+      .def_readonly("summary", &ResidualCheck::summary);
+  m.def("chi2_check", &chi2_check, py::arg("chi2"), py::arg("dof"), py::arg("suspect_p_value"), py::arg("against"));
   m.def("decompose", &decompose, py::arg("M"), "Scale, axis-to-axis, axis-to-frame and rotation of M (ValueError if det <= 0)");
   m.def("compose", &compose, py::arg("scale"), py::arg("axis_to_axis_rad"), py::arg("R_ortho_global"));
   m.def("rotation_from_vector", &rotation_from_vector, py::arg("rotation_vector_rad"));

@@ -70,7 +70,9 @@ void bind_field(py::module_& m) {
       .def_readwrite("method", &AccelStaticOptions::method)
       .def_readwrite("gravity_m_s2", &AccelStaticOptions::gravity_m_s2, "local gravity, m/s^2 (sets the scale)")
       .def_readwrite("min_poses", &AccelStaticOptions::min_poses)
-      .def_readwrite("max_condition", &AccelStaticOptions::max_condition);
+      .def_readwrite("max_condition", &AccelStaticOptions::max_condition)
+      .def_readwrite("suspect_p_value", &AccelStaticOptions::suspect_p_value)
+      .def_readwrite("model_error_m_s2", &AccelStaticOptions::model_error_m_s2, "unmodelled error accepted by the residual check");
   py::class_<PoseResidual>(m, "PoseResidual")
       .def_readonly("label", &PoseResidual::label)
       .def_readonly("residual_m_s2", &PoseResidual::residual_m_s2)
@@ -87,6 +89,8 @@ void bind_field(py::module_& m) {
       .def_readonly("residuals", &AccelCalibration::residuals)
       .def_readonly("chi2", &AccelCalibration::chi2)
       .def_readonly("dof", &AccelCalibration::dof)
+      .def_readonly("check", &AccelCalibration::check)
+      .def_readonly("condition_number", &AccelCalibration::condition_number)
       .def_readonly("rms_norm_error_m_s2", &AccelCalibration::rms_norm_error_m_s2)
       .def_readonly("notes", &AccelCalibration::notes)
       .def("calibrate", &AccelCalibration::calibrate, py::arg("a_m_s2"));
@@ -99,7 +103,9 @@ void bind_field(py::module_& m) {
       .def_readwrite("accel", &FieldCalibrationOptions::accel)
       .def_readwrite("estimate_gyro_bias", &FieldCalibrationOptions::estimate_gyro_bias)
       .def_readwrite("joint_refinement", &FieldCalibrationOptions::joint_refinement)
-      .def_readwrite("max_condition", &FieldCalibrationOptions::max_condition);
+      .def_readwrite("max_condition", &FieldCalibrationOptions::max_condition)
+      .def_readwrite("suspect_p_value", &FieldCalibrationOptions::suspect_p_value)
+      .def_readwrite("model_error_rad", &FieldCalibrationOptions::model_error_rad, "gyro: unmodelled error accepted by the residual check");
   py::class_<GyroFieldCalibration>(m, "GyroFieldCalibration", "G = M_g omega + b_g (rad/s), omega in the accelerometer frame")
       .def_readonly("model", &GyroFieldCalibration::model)
       .def_readonly("A", &GyroFieldCalibration::A)
@@ -109,6 +115,8 @@ void bind_field(py::module_& m) {
       .def_readonly("sigma_decomposition", &GyroFieldCalibration::sigma_decomposition)
       .def_readonly("residual_rms", &GyroFieldCalibration::residual_rms)
       .def_readonly("moves", &GyroFieldCalibration::moves)
+      .def_readonly("check", &GyroFieldCalibration::check)
+      .def_readonly("condition_number", &GyroFieldCalibration::condition_number)
       .def_readonly("notes", &GyroFieldCalibration::notes);
   py::class_<FieldMetrics>(m, "FieldMetrics")
       .def_readonly("rms_norm_error_m_s2", &FieldMetrics::rms_norm_error_m_s2)
@@ -150,7 +158,8 @@ void bind_field(py::module_& m) {
       .def(py::init<>())
       .def_readwrite("estimate_bias", &AngleMethodOptions::estimate_bias)
       .def_readwrite("bias_rad_s", &AngleMethodOptions::bias_rad_s)
-      .def_readwrite("max_condition", &AngleMethodOptions::max_condition);
+      .def_readwrite("max_condition", &AngleMethodOptions::max_condition)
+      .def_readwrite("suspect_p_value", &AngleMethodOptions::suspect_p_value);
   py::class_<AngleResidual>(m, "AngleResidual")
       .def_readonly("label", &AngleResidual::label)
       .def_readonly("residual_rad", &AngleResidual::residual_rad)
@@ -165,6 +174,7 @@ void bind_field(py::module_& m) {
       .def_readonly("residuals", &AngleMethodResult::residuals)
       .def_readonly("chi2", &AngleMethodResult::chi2)
       .def_readonly("dof", &AngleMethodResult::dof)
+      .def_readonly("check", &AngleMethodResult::check)
       .def_readonly("notes", &AngleMethodResult::notes);
   m.def("calibrate_angles", &calibrate_angles, py::arg("rotations"), py::arg("options") = AngleMethodOptions{},
         "Angle method: M (and b) from integrated rotations about known axes");
@@ -181,7 +191,8 @@ void bind_field(py::module_& m) {
       .def_readwrite("sigma", &VectorObservation::sigma);
   py::class_<RigidAlignmentOptions>(m, "RigidAlignmentOptions")
       .def(py::init<>())
-      .def_readwrite("min_axis_angle_rad", &RigidAlignmentOptions::min_axis_angle_rad);
+      .def_readwrite("min_axis_angle_rad", &RigidAlignmentOptions::min_axis_angle_rad)
+      .def_readwrite("suspect_p_value", &RigidAlignmentOptions::suspect_p_value);
   py::class_<RigidAlignmentResult>(m, "RigidAlignmentResult", "G = R_sensor_ref w; correction A = R^T")
       .def_readonly("R_sensor_ref", &RigidAlignmentResult::R_sensor_ref)
       .def_readonly("A", &RigidAlignmentResult::A)
@@ -191,6 +202,8 @@ void bind_field(py::module_& m) {
       .def_readonly("residuals", &RigidAlignmentResult::residuals)
       .def_readonly("chi2", &RigidAlignmentResult::chi2)
       .def_readonly("dof", &RigidAlignmentResult::dof)
+      .def_readonly("check", &RigidAlignmentResult::check)
+      .def_readonly("condition_number", &RigidAlignmentResult::condition_number)
       .def_readonly("notes", &RigidAlignmentResult::notes);
   m.def("solve_rigid_alignment", &solve_rigid_alignment, py::arg("observations"),
         py::arg("options") = RigidAlignmentOptions{}, "Wahba: the rotation that best maps reference to measured vectors");

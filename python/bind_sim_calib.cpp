@@ -145,6 +145,7 @@ void bind_sim_calib(py::module_& m) {
       .def_readonly("dof", &calib::RateTableResult::dof)
       .def_readonly("chi2_p_value", &calib::RateTableResult::chi2_p_value)
       .def_readonly("suspect", &calib::RateTableResult::suspect)
+      .def_readonly("check", &calib::RateTableResult::check)
       .def_readonly("notes", &calib::RateTableResult::notes);
   py::class_<calib::SegmentationResult>(m, "SegmentationResult")
       .def_readonly("segments", &calib::SegmentationResult::segments)

@@ -134,27 +134,22 @@ int run(const AngleRigidFlags& f) {
       obs.push_back({r.label, r.integrated_rad - noise.bias_rad_s * r.duration_s(), r.reference_rad,
                      std::sqrt(r.noise_var_rad2.mean())});
     }
-    g = calib::solve_rigid_alignment(obs);
+    calib::RigidAlignmentOptions ro;
+    ro.suspect_p_value = f.suspect_p_value;
+    g = calib::solve_rigid_alignment(obs, ro);
     check_angles_match(rot, rot_line, noise, f.segments_table);
     model.M = g.R_sensor_ref;
     model.b_rad_s = noise.bias_rad_s;
     residuals = g.residuals;
     notes = g.notes;
     notes.push_back("bias from the static rows (not estimated); its error enters each rotation as b T");
-    if (g.dof > 0 && g.chi2 > 3.0 * g.dof) {
-      std::ostringstream n;
-      n.precision(3);
-      n << "chi2/dof " << g.chi2 / g.dof
-        << ": the residuals are far above the noise; if the triad has scale or non-orthogonality errors, use --method "
-           "angle (general M)";
-      notes.push_back(n.str());
-    }
     j = io::rigid_calibration_to_json(g, noise.bias_rad_s, noise.sigma_bias_rad_s, rot, inputs);
     j["notes"] = notes;
   } else {
     calib::AngleMethodOptions o;
     o.estimate_bias = f.estimate_bias;
     o.bias_rad_s = noise.bias_rad_s;
+    o.suspect_p_value = f.suspect_p_value;
     a = calib::calibrate_angles(rot, o);
     check_angles_match(rot, rot_line, noise, f.segments_table);
     if (!f.estimate_bias) a.sigma_b_rad_s = noise.sigma_bias_rad_s;  // the static mean's own 1-sigma
@@ -178,7 +173,8 @@ int run(const AngleRigidFlags& f) {
     std::printf("\n");
     print_estimate(view);
     if (rigid) {
-      std::printf("  chi2/dof %.3g (dof %d)\n", g.dof > 0 ? g.chi2 / g.dof : 0.0, g.dof);
+      std::printf("  condition number %.4g, chi2/dof %.3g (dof %d)\n", g.condition_number, g.dof > 0 ? g.chi2 / g.dof : 0.0,
+                  g.dof);
     } else {
       std::printf("  condition number %.4g", a.condition_number);
       if (a.dof > 0 && a.chi2.sum() > 0) {
@@ -189,11 +185,12 @@ int run(const AngleRigidFlags& f) {
     }
     std::printf("  noise from the static rows: ARW %.3g %.3g %.3g deg/sqrt(h)\n", noise.arw_rad_rts(0) * kDegPerRad * 60.0,
                 noise.arw_rad_rts(1) * kDegPerRad * 60.0, noise.arw_rad_rts(2) * kDegPerRad * 60.0);
+    std::printf("  residual check: %s\n", (rigid ? g.check : a.check).summary.c_str());
     for (const auto& n : notes) std::printf("  note: %s\n", n.c_str());
     if (!f.truth.empty()) print_truth_comparison(f.truth, view);
   }
   if (!f.out.empty()) std::fprintf(stderr, "calibrate: wrote %s\n", f.out.c_str());
-  return 0;
+  return suspect_exit_code("calibrate", rigid ? g.check.suspect : a.check.suspect);
 }
 
 }  // namespace

@@ -3,6 +3,8 @@
 // (issue 5) on an IMU log and its edited segment table (docs/no_rate_table.md).
 #include <string>
 
+#include "imualign/core/residual_check.hpp"
+
 namespace imualign::cli {
 
 struct AngleRigidFlags {
@@ -11,6 +13,7 @@ struct AngleRigidFlags {
   bool estimate_bias = false;  // angle method: bias as an unknown (K >= 4) instead of from the static rows
   bool json = false;
   double max_gap_factor = 1.5;
+  double suspect_p_value = kDefaultSuspectPValue;  // residual check threshold
 };
 
 int run_angle_rigid(const AngleRigidFlags& flags);

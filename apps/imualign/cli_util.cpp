@@ -10,6 +10,21 @@
 
 namespace imualign::cli {
 
+void add_suspect_p_value_option(CLI::App* app, double& p_value) {
+  app->add_option("--suspect-p-value", p_value,
+                  "Residual check: flag the result SUSPECT (exit 3) when the chi-squared p-value of its residuals "
+                  "against the noise is below this (0: never)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1.0));
+}
+
+int suspect_exit_code(const char* command, bool suspect) {
+  if (!suspect) return 0;
+  std::fprintf(stderr, "%s: the result is SUSPECT (exit code 3): its residuals are inconsistent with the noise (see the "
+                       "residual check)\n", command);
+  return 3;
+}
+
 std::vector<double> parse_numbers(const std::string& text, const std::string& flag, std::size_t count) {
   std::vector<double> values;
   bool ok = true;

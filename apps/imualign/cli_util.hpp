@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include <CLI/CLI.hpp>
+
 #include "imualign/io/json.hpp"
 
 namespace imualign::cli {
@@ -14,6 +16,12 @@ namespace imualign::cli {
 Eigen::Vector3d parse_vector3(const std::string& text, const std::string& flag);
 // Parses exactly `count` comma-separated numbers; throws std::invalid_argument naming the flag.
 std::vector<double> parse_numbers(const std::string& text, const std::string& flag, std::size_t count);
+
+// --suspect-p-value (threshold of the residual check, docs/trust.md), shared by the calibrations.
+void add_suspect_p_value_option(CLI::App* app, double& p_value);
+// The exit code of a calibration that has written its result: 3 with a line on stderr
+// when the result is suspect, 0 otherwise.
+int suspect_exit_code(const char* command, bool suspect);
 
 // Writes JSON to stdout (pretty, newline-terminated).
 void print_json(const io::Json& j);

@@ -19,6 +19,8 @@ struct AccelFlags {
   double gravity_m_s2 = 9.80665;
   double rotation_angle_deg = -360.0;
   bool rebuild_time = false;
+  double suspect_p_value = kDefaultSuspectPValue;
+  double model_error_m_s2 = 0.0;
 };
 
 void print3(const char* name, const Eigen::Matrix3d& m) {
@@ -61,6 +63,8 @@ int run_accel(const AccelFlags& f) {
   calib::AccelStaticOptions o;
   o.method = calib::parse_accel_method(f.method);
   o.gravity_m_s2 = f.gravity_m_s2;
+  o.suspect_p_value = f.suspect_p_value;
+  o.model_error_m_s2 = f.model_error_m_s2;
   const auto r = calib::calibrate_accel_static(d.intervals, o);
   std::printf("imualign calibrate-accel: %s over %zu static poses of %s\n", calib::accel_method_name(r.method),
               d.intervals.size(), f.log.c_str());
@@ -69,8 +73,10 @@ int run_accel(const AccelFlags& f) {
   std::printf("b_a, m/s^2  %.6f %.6f %.6f  +/- %.2g %.2g %.2g\n", r.b_a_m_s2(0), r.b_a_m_s2(1), r.b_a_m_s2(2), r.sigma_b_m_s2(0),
               r.sigma_b_m_s2(1), r.sigma_b_m_s2(2));
   std::printf("rms of |f| - g over the poses: %.6f m/s^2\n", r.rms_norm_error_m_s2);
+  if (r.method == calib::AccelMethod::kLeastSquares) std::printf("condition number %.4g\n", r.condition_number);
+  std::printf("residual check: %s\n", r.check.summary.c_str());
   for (const auto& n : r.notes) std::printf("  note: %s\n", n.c_str());
-  return 0;
+  return suspect_exit_code("calibrate-accel", r.check.suspect);
 }
 
 }  // namespace
@@ -82,7 +88,10 @@ Subcommand add_calibrate_accel(CLI::App& root) {
       "Examples.\nFerraris mode reproduces imucal (gravity 9.81, -360 deg rotations by default):\n"
       "  imualign calibrate-accel --imucal annotated_session.csv --sample-rate-hz 204.8 --gravity-m-s2 9.81\n"
       "Least squares on the static poses of an IMU CSV (needs >= 9 poses):\n"
-      "  imualign calibrate-accel --log session.csv --gravity-m-s2 9.8016");
+      "  imualign calibrate-accel --log session.csv --gravity-m-s2 9.8016\n"
+      "Exit codes: 0 ok, 1 bad input, 2 usage, 3 least squares SUSPECT (pose residuals inconsistent with the\n"
+      "noise of the pose means; docs/trust.md). The Ferraris and six-position closed forms are exact fits\n"
+      "and have no residual check.");
   app->add_option("--imucal", f->imucal, "imucal annotated session CSV (raw counts)")->check(CLI::ExistingFile);
   app->add_option("--log", f->log, "IMU CSV log")->check(CLI::ExistingFile);
   app->add_option("--method", f->method, "least-squares or six-position (poses labelled x_p..z_a)")
@@ -92,6 +101,11 @@ Subcommand add_calibrate_accel(CLI::App& root) {
   app->add_option("--gravity-m-s2", f->gravity_m_s2, "Local gravity")->capture_default_str()->check(CLI::PositiveNumber);
   app->add_option("--rotation-angle-deg", f->rotation_angle_deg, "Ferraris rotation angle (imucal: -360, clockwise)")->capture_default_str();
   app->add_flag("--rebuild-time", f->rebuild_time, "Rebuild uniform time from the median rate (coarse time stamps), checked");
+  add_suspect_p_value_option(app, f->suspect_p_value);
+  app->add_option("--model-error-m-s2", f->model_error_m_s2,
+                  "Residual check: unmodelled error accepted per pose (1 sigma of |f|, m/s^2)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   return {app, [f] { return run_accel(*f); }};
 }
 

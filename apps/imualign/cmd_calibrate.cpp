@@ -32,6 +32,7 @@ struct CalibrateFlags {
   double max_gap_factor = 1.5;
   bool earth_rate = false;
   bool json = false;
+  double suspect_p_value = kDefaultSuspectPValue;
 };
 
 void print_summary(const CalibrateFlags& f, const io::GyroLog& log, const calib::RateTableSession& s) {
@@ -56,7 +57,7 @@ void print_summary(const CalibrateFlags& f, const io::GyroLog& log, const calib:
   if (r.dof > 0 && r.chi2.sum() > 0) {
     std::printf(", chi2/dof per axis %.3g %.3g %.3g (dof %d)", r.chi2(0) / r.dof, r.chi2(1) / r.dof, r.chi2(2) / r.dof, r.dof);
   }
-  std::printf("\n");
+  std::printf("\n  residual check: %s\n", r.check.summary.c_str());
   for (const auto& n : r.notes) std::printf("  note: %s\n", n.c_str());
 }
 
@@ -67,7 +68,8 @@ int run_calibrate(const CalibrateFlags& f) {
                                   "the reference angles filled in)");
     }
     if (!f.schedule.empty()) throw std::invalid_argument("--schedule is for the rate-table methods; --method " + f.method + " reads --segments-table");
-    return run_angle_rigid({f.method, f.log, f.segments_table, f.out, f.truth, f.estimate_bias, f.json, f.max_gap_factor});
+    return run_angle_rigid(
+        {f.method, f.log, f.segments_table, f.out, f.truth, f.estimate_bias, f.json, f.max_gap_factor, f.suspect_p_value});
   }
   if (f.schedule.empty()) throw std::invalid_argument("--method " + f.method + " needs --schedule (the schedule JSON that was run)");
   if (!f.segments_table.empty()) throw std::invalid_argument("--segments-table is for --method angle or rigid");
@@ -78,6 +80,7 @@ int run_calibrate(const CalibrateFlags& f) {
   const sim::RateTableSchedule schedule = io::read_schedule_file(f.schedule);
   calib::RateTableSessionOptions o;
   o.calibration.method = calib::parse_method(f.method);
+  o.calibration.suspect_p_value = f.suspect_p_value;
   if (f.segments == "auto") o.segmentation.mode = calib::SegmentationMode::kAuto;
   o.segmentation.time_offset_s = f.time_offset_s;
   o.segmentation.earth_rate = f.earth_rate;
@@ -96,11 +99,7 @@ int run_calibrate(const CalibrateFlags& f) {
     }
   }
   if (!f.out.empty()) std::fprintf(stderr, "calibrate: wrote %s\n", f.out.c_str());
-  if (session.result.suspect) {
-    std::fprintf(stderr, "calibrate: the result is SUSPECT (exit code 3): its residuals are inconsistent with the noise\n");
-    return 3;
-  }
-  return 0;
+  return suspect_exit_code("calibrate", session.result.suspect);
 }
 
 }  // namespace
@@ -117,8 +116,9 @@ Subcommand add_calibrate(CLI::App& root) {
       "--segments-table, the table of 'imualign segment' with reference_axis_x,y,z and reference_angle_deg\n"
       "filled in on every rotation row (axis in the reference frame, angle in deg; docs/formats.md); bias\n"
       "and noise come from its static rows. Rates deg/s, angles deg, scale errors ppm, uncertainties 1 sigma.\n"
-      "Exit codes: 0 ok, 1 bad input, 2 usage, 3 result written but SUSPECT (least-squares residuals\n"
-      "inconsistent with the noise: chi-squared p-value below 0.001 on some axis).\n"
+      "Exit codes: 0 ok, 1 bad input, 2 usage, 3 result written but SUSPECT (residuals inconsistent with\n"
+      "the noise: chi-squared p-value below --suspect-p-value on some axis; least-squares, angle and rigid;\n"
+      "opposite-pairs and single-axis use each segment once and cannot be tested; docs/trust.md).\n"
       "The log needs columns t_s and gyro_{x,y,z}_dps (or _rad_s); see docs/formats.md.\n"
       "Example:\n  imualign calibrate --log session.csv --schedule examples/schedules/six_position_100dps.json \\\n"
       "      --out cal.json --truth truth.json\n"
@@ -144,6 +144,7 @@ Subcommand add_calibrate(CLI::App& root) {
   app->add_option("--out", f->out, "Write the calibration JSON here");
   app->add_option("--truth", f->truth, "Truth JSON from 'imualign simulate': print estimate vs truth")->check(CLI::ExistingFile);
   app->add_flag("--json", f->json, "Print the calibration JSON on stdout instead of the summary");
+  add_suspect_p_value_option(app, f->suspect_p_value);
   return {app, [f] { return run_calibrate(*f); }};
 }
 

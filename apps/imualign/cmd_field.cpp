@@ -11,6 +11,7 @@
 #include "imualign/core/errors.hpp"
 #include "imualign/core/units.hpp"
 #include "imualign/io/atomic_file.hpp"
+#include "imualign/io/model_json.hpp"
 #include "imualign/io/imu_log.hpp"
 
 namespace imualign::cli {
@@ -22,6 +23,8 @@ struct FieldFlags {
   double init_static_s = NAN;
   bool rebuild_time = false;
   bool json = false;
+  double suspect_p_value = kDefaultSuspectPValue;
+  double accel_model_error_m_s2 = 0.0, gyro_model_error_deg = 0.0;
 };
 
 io::Json matrix_json(const Eigen::MatrixXd& m) {
@@ -59,6 +62,10 @@ int run_field(const FieldFlags& f) {
   calib::FieldCalibrationOptions o;
   o.accel.gravity_m_s2 = f.gravity_m_s2;
   o.statics.init_static_s = f.init_static_s;
+  o.accel.suspect_p_value = f.suspect_p_value;
+  o.suspect_p_value = f.suspect_p_value;
+  o.accel.model_error_m_s2 = f.accel_model_error_m_s2;
+  o.model_error_rad = units::deg_to_rad(f.gyro_model_error_deg);
   const calib::FieldCalibrationResult r = calib::field_calibrate(log, o);
   io::Json j;
   j["format"] = "imualign-field-calibration";
@@ -66,9 +73,13 @@ int run_field(const FieldFlags& f) {
   j["static_intervals"] = io::Json::array();
   for (const auto& s : r.statics.intervals) j["static_intervals"].push_back({{"t_begin_s", s.t_begin_s}, {"t_end_s", s.t_end_s}, {"samples", s.count}});
   j["accel"] = {{"M", matrix_json(r.accel.M_a)}, {"b_m_s2", matrix_json(r.accel.b_a_m_s2)}, {"sigma_M", matrix_json(r.accel.sigma_M)},
-                {"sigma_b_m_s2", matrix_json(r.accel.sigma_b_m_s2)}, {"imu_tk_T", matrix_json(r.accel.T)}, {"imu_tk_K", matrix_json(r.accel.K)}};
+                {"sigma_b_m_s2", matrix_json(r.accel.sigma_b_m_s2)}, {"imu_tk_T", matrix_json(r.accel.T)}, {"imu_tk_K", matrix_json(r.accel.K)},
+                {"condition_number", r.accel.condition_number}, {"residual_check", io::residual_check_to_json(r.accel.check)}};
   j["gyro"] = {{"M", matrix_json(r.gyro.model.M)}, {"b_rad_s", matrix_json(r.gyro.model.b_rad_s)}, {"sigma_M", matrix_json(r.gyro.sigma_M)},
-               {"sigma_b_rad_s", matrix_json(r.gyro.sigma_b_rad_s)}, {"imu_tk_T", matrix_json(r.gyro.T)}, {"imu_tk_K", matrix_json(r.gyro.K)}};
+               {"sigma_b_rad_s", matrix_json(r.gyro.sigma_b_rad_s)}, {"imu_tk_T", matrix_json(r.gyro.T)}, {"imu_tk_K", matrix_json(r.gyro.K)},
+               {"condition_number", r.gyro.condition_number}, {"residual_check", io::residual_check_to_json(r.gyro.check)}};
+  const bool suspect = r.accel.check.suspect || r.gyro.check.suspect;
+  j["suspect"] = suspect;
   j["metrics"] = {{"rms_norm_error_m_s2", r.metrics.rms_norm_error_m_s2},
                   {"rms_direction_error_deg", units::rad_to_deg(r.metrics.rms_direction_error_rad)},
                   {"max_direction_error_deg", units::rad_to_deg(r.metrics.max_direction_error_rad)}};
@@ -79,7 +90,7 @@ int run_field(const FieldFlags& f) {
   if (!f.out.empty()) io::write_file_atomic(f.out, io::dump(j));
   if (f.json) {
     print_json(j);
-    return 0;
+    return suspect_exit_code("field-calibrate", suspect);
   }
   std::printf("imualign field-calibrate: %zu samples, %zu static intervals (threshold multiplier %g)\n", log.t_s.size(),
               r.statics.intervals.size(), r.statics.threshold_multiplier);
@@ -101,9 +112,12 @@ int run_field(const FieldFlags& f) {
     print_metrics("imu_tk", calib::evaluate_field_calibration(log, r.statics.intervals, Ta * Ka.asDiagonal(), Ba,
                                                               Tg * Kg.asDiagonal(), Bg, f.gravity_m_s2));
   }
+  std::printf("Residual checks (condition numbers: accelerometer %.3g, gyro %.3g)\n", r.accel.condition_number,
+              r.gyro.condition_number);
+  std::printf("  accelerometer: %s\n  gyro: %s\n", r.accel.check.summary.c_str(), r.gyro.check.summary.c_str());
   for (const auto& n : j["notes"]) std::printf("  note: %s\n", n.get<std::string>().c_str());
   if (!f.out.empty()) std::fprintf(stderr, "field-calibrate: wrote %s\n", f.out.c_str());
-  return 0;
+  return suspect_exit_code("field-calibrate", suspect);
 }
 
 }  // namespace
@@ -114,6 +128,8 @@ Subcommand add_field_calibrate(CLI::App& root) {
   app->footer(
       "Record: rest ~50 s, then 20-40 poses held still 1-4 s each, turning by hand between them.\n"
       "The IMU CSV needs t_s, accel_{x,y,z}_m_s2 (or _g), gyro_{x,y,z}_dps (or _rad_s).\n"
+      "Exit codes: 0 ok, 1 bad input, 2 usage, 3 result written but SUSPECT (the accelerometer's or the\n"
+      "gyro's residuals are inconsistent with the noise measured in the static intervals; docs/trust.md).\n"
       "Example:\n  imualign field-calibrate --imu-tk-acc t265_acc.mat --imu-tk-gyro t265_gyr.mat --rebuild-time \\\n"
       "      --gravity-m-s2 9.8016 --compare-imu-tk-acc t265_test_imu_acc.calib --compare-imu-tk-gyro t265_test_imu_gyro.calib");
   app->add_option("--log", f->log, "IMU CSV log")->check(CLI::ExistingFile);
@@ -127,6 +143,16 @@ Subcommand add_field_calibrate(CLI::App& root) {
   app->add_option("--compare-imu-tk-gyro", f->compare_gyro, "imu_tk gyro .calib (with --compare-imu-tk-acc)")->check(CLI::ExistingFile);
   app->add_option("--out", f->out, "Write the calibration JSON here");
   app->add_flag("--json", f->json, "Print the calibration JSON instead of the summary");
+  add_suspect_p_value_option(app, f->suspect_p_value);
+  app->add_option("--accel-model-error-m-s2", f->accel_model_error_m_s2,
+                  "Residual check: unmodelled accelerometer error accepted per pose (1 sigma of |f|, m/s^2)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  app->add_option("--gyro-model-error-deg", f->gyro_model_error_deg,
+                  "Residual check: unmodelled error accepted per move (1 sigma per component of the gravity-direction "
+                  "residual, deg)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   return {app, [f] { return run_field(*f); }};
 }
 

@@ -43,6 +43,21 @@ def test_rigid_alignment_recovers_rotation():
     np.testing.assert_allclose(r.R_sensor_ref, R, atol=1e-12)
 
 
+def test_rigid_residual_check_flags_a_scale_error():
+    R = rot([0.01, -0.02, 0.03])
+    rng = np.random.default_rng(4)
+    sigma = 1e-3
+    axes = np.vstack([np.eye(3), -np.eye(3)]) * 1.5
+    for scale, suspect in ((1.0, False), (1.02, True)):
+        S = np.diag([scale, 1.0, 1.0])
+        obs = [ia.VectorObservation(R @ S @ w + rng.normal(scale=sigma, size=3), w, sigma, str(i))
+               for i, w in enumerate(axes)]
+        r = ia.solve_rigid_alignment(obs)
+        assert r.check.tested and r.check.dof == 15
+        assert r.check.suspect == suspect, r.check.summary
+        assert abs(r.condition_number - 1.0) < 1e-12
+
+
 def test_angle_method_recovers_M():
     M = ia.compose(np.array([1.001, 0.999, 1.0005]), np.full(3, 1e-3), rot([0.01, 0.0, -0.01]))
     rots = []

@@ -472,6 +472,7 @@ AccelCalibration least_squares(const std::vector<StaticInterval>& poses, const A
         << cond << "); record poses in more varied orientations (each axis up, down and tilted)";
     throw GeometryError(msg.str());
   }
+  r.condition_number = cond;
   const Eigen::Matrix<double, 9, 9> cov9 = (J.transpose() * J).inverse();
   std::vector<double> sig;
   for (int k = 0; k < K; ++k) sig.push_back(1.0 / inv_sigma[static_cast<std::size_t>(k)]);
@@ -512,9 +513,36 @@ void set_accel_parameters(AccelCalibration& r, const Eigen::Matrix<double, 9, 1>
   propagate_uncertainty(r.M_a, r.covariance, r.sigma_A, r.sigma_decomposition);
 }
 
+void update_accel_check(AccelCalibration& r, double suspect_p_value, double model_error_m_s2) {
+  if (r.method == AccelMethod::kSixPosition) {
+    r.check = untested_check("the six-position closed form fits its six poses exactly (no redundancy)");
+    return;
+  }
+  double chi2 = 0.0;
+  for (const auto& p : r.residuals) {
+    if (!(p.sigma_m_s2 > 0)) {
+      r.check = untested_check("a pose has no noise estimate (zero variance)");
+      return;
+    }
+    chi2 += p.residual_m_s2 * p.residual_m_s2 / (p.sigma_m_s2 * p.sigma_m_s2 + model_error_m_s2 * model_error_m_s2);
+  }
+  std::ostringstream against;
+  against << "the noise of the pose means";
+  if (model_error_m_s2 > 0) against << " and a model error of " << model_error_m_s2 << " m/s^2";
+  r.check = chi2_check(chi2, static_cast<int>(r.residuals.size()) - 9, suspect_p_value, against.str());
+  std::erase_if(r.notes, [](const std::string& s) { return s.rfind("SUSPECT:", 0) == 0; });  // from an earlier call
+  if (r.check.suspect) {
+    r.notes.push_back(r.check.summary +
+                      "; the accelerometer has errors the 9-parameter model does not describe (temperature drift, "
+                      "non-linearity) or a pose was not still; look at the pose residuals");
+  }
+}
+
 AccelCalibration calibrate_accel_static(const std::vector<StaticInterval>& poses, const AccelStaticOptions& o) {
   if (!(o.gravity_m_s2 > 0)) throw std::invalid_argument("gravity_m_s2 must be positive");
-  return o.method == AccelMethod::kSixPosition ? six_position(poses, o) : least_squares(poses, o);
+  AccelCalibration r = o.method == AccelMethod::kSixPosition ? six_position(poses, o) : least_squares(poses, o);
+  update_accel_check(r, o.suspect_p_value, o.model_error_m_s2);
+  return r;
 }
 
 }  // namespace imualign::calib

@@ -158,6 +158,52 @@ void set_gyro_parameters(GyroFieldCalibration& r, const std::vector<double>& p, 
 
 double angle_between(const Eigen::Vector3d& a, const Eigen::Vector3d& b) { return std::atan2(a.cross(b).norm(), a.dot(b)); }
 
+// GyroFieldCalibration::check at the current parameters of both stages (see the header).
+void update_gyro_check(const io::ImuLog& log, const std::vector<StaticInterval>& iv, const AccelCalibration& accel,
+                       GyroFieldCalibration& r, int parameters, const FieldCalibrationOptions& o) {
+  const double gravity_m_s2 = o.accel.gravity_m_s2;
+  // Gyro white noise per axis as an angle random walk (rad^2/s), pooled over the static intervals.
+  double arw2 = 0.0, n = 0.0;
+  for (const auto& s : iv) {
+    if (s.count < 2) continue;
+    const double dt = (s.t_end_s - s.t_begin_s) / static_cast<double>(s.count - 1);
+    arw2 += s.gyro_var_rad2_s2.mean() * dt * static_cast<double>(s.count);
+    n += static_cast<double>(s.count);
+  }
+  if (!(n > 0) || !(arw2 > 0)) {
+    r.check = untested_check("the static intervals show no gyro noise");
+    return;
+  }
+  arw2 /= n;
+  std::vector<double> dir_var;  // per-component variance of each pose's gravity direction
+  for (const auto& s : iv) {
+    const Eigen::Matrix3d c = accel.A_a * s.accel_cov_of_mean_m2_s4 * accel.A_a.transpose();
+    dir_var.push_back(c.trace() / 3.0 / (gravity_m_s2 * gravity_m_s2));
+  }
+  double chi2 = 0.0;
+  for (std::size_t k = 0; k + 1 < iv.size(); ++k) {
+    const std::size_t i0 = iv[k].first + iv[k].count - 1, i1 = iv[k + 1].first;
+    double q[4];
+    integrate_move<double>(log.gyro_rad_s, log.t_s, i0, i1, r.A, r.model.b_rad_s, q);
+    const Eigen::Vector3d u0 = accel.calibrate(iv[k].mean_accel_m_s2).normalized();
+    const Eigen::Vector3d u1 = accel.calibrate(iv[k + 1].mean_accel_m_s2).normalized();
+    const double T = log.t_s[i1] - log.t_s[i0];
+    const double var =
+        dir_var[k] + dir_var[k + 1] + arw2 * T + r.bias_var_rad2_s2.mean() * T * T + o.model_error_rad * o.model_error_rad;
+    chi2 += (propagate_direction(q, u0) - u1).squaredNorm() / var;
+  }
+  std::ostringstream against;
+  against << "the accelerometer and gyro noise over each move";
+  if (o.model_error_rad > 0) against << " and a model error of " << units::rad_to_deg(o.model_error_rad) << " deg";
+  r.check = chi2_check(chi2, 2 * static_cast<int>(iv.size() - 1) - parameters, o.suspect_p_value, against.str());
+  std::erase_if(r.notes, [](const std::string& s) { return s.rfind("SUSPECT:", 0) == 0; });  // from an earlier stage
+  if (r.check.suspect) {
+    r.notes.push_back(r.check.summary +
+                      "; a move may hold a shock or a saturated turn, the time stamps may be wrong, or the gyro has errors "
+                      "the model does not describe; look at the direction error per move");
+  }
+}
+
 }  // namespace
 
 FieldMetrics evaluate_field_calibration(const io::ImuLog& log, const std::vector<StaticInterval>& iv,
@@ -266,7 +312,9 @@ GyroFieldCalibration calibrate_gyro_between_poses(const io::ImuLog& log, const s
   r.residual_sigma = std::sqrt(s2);
   r.moves = moves;
   r.bias_var_rad2_s2 = bias_var;
+  r.condition_number = cond;
   set_gyro_parameters(r, p, s2 * (J.transpose() * J).inverse(), bias, bias_var, o.estimate_gyro_bias);
+  update_gyro_check(log, iv, accel, r, P, o);
   std::ostringstream note;
   note << "gyro: " << moves << " moves, Ceres " << iterations << " iterations, initial scale "
        << r.initial_scale << " (from the tilt angles), bias "
@@ -332,6 +380,8 @@ void refine_jointly(const io::ImuLog& log, const std::vector<StaticInterval>& iv
   note << "joint refinement of accelerometer and gyro: " << iterations << " iterations, chi2/dof "
        << 2.0 * cost / std::max(1, dof);
   gyro.notes.push_back(note.str());
+  update_accel_check(accel, o.accel.suspect_p_value, o.accel.model_error_m_s2);
+  update_gyro_check(log, iv, accel, gyro, static_cast<int>(pg.size()), o);
 }
 
 FieldCalibrationResult field_calibrate(const io::ImuLog& log, const FieldCalibrationOptions& o) {

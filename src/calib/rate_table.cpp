@@ -322,6 +322,10 @@ RateTableResult calibrate_rate_table(const std::vector<Segment>& segments, const
       }
     }
   }
+  r.check = r.dof > 0 && have_noise
+                ? chi2_check_per_axis(r.chi2, r.dof, options.suspect_p_value, "the segments' noise")
+                : untested_check(r.dof > 0 ? "the segments have no noise estimate"
+                                           : std::string(method_name(options.method)) + " uses each segment once (no redundancy); least-squares tests its residuals");
   if (options.method != RateTableMethod::kLeastSquares && used < static_cast<int>(segments.size())) {
     r.notes.push_back(std::to_string(static_cast<int>(segments.size()) - used) + " of " +
                       std::to_string(segments.size()) + " segments are not used by " + method_name(options.method) +

@@ -50,6 +50,21 @@ RigidAlignmentResult solve_rigid_alignment(const std::vector<VectorObservation>&
     if (weighted) r.chi2 += res.squaredNorm() / (v.sigma * v.sigma);
   }
   r.dof = 3 * static_cast<int>(obs.size()) - 3;
+  Eigen::Matrix3d F_unit = Eigen::Matrix3d::Zero();
+  for (const auto& v : obs) {
+    if (v.reference.norm() == 0) continue;
+    const Eigen::Vector3d u = v.reference.normalized();
+    F_unit += Eigen::Matrix3d::Identity() - u * u.transpose();
+  }
+  const Eigen::Vector3d ev = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(F_unit).eigenvalues();
+  r.condition_number = ev(2) / ev(0);
+  r.check = weighted ? chi2_check(r.chi2, r.dof, o.suspect_p_value, "the angle random walk over each rotation")
+                     : untested_check("the observations have no noise estimate");
+  if (r.check.suspect) {
+    r.notes.push_back(r.check.summary +
+                      "; if the triad has scale or non-orthogonality errors, use the angle method (general M); "
+                      "otherwise a reference angle or axis may be wrong");
+  }
   if (weighted) {
     r.covariance_rad2 = F.inverse();  // Shuster and Oh 1981 (Fisher information of Wahba's problem)
     r.sigma_delta_rad = r.covariance_rad2.diagonal().cwiseSqrt();

@@ -88,6 +88,7 @@ Json calibration_to_json(const calib::RateTableSession& session, const std::vect
   j["dof"] = r.dof;
   j["chi2_p_value"] = to_json(r.chi2_p_value);
   j["suspect"] = r.suspect;
+  j["residual_check"] = residual_check_to_json(r.check);
   const calib::SegmentNoiseFit& nf = session.noise;
   j["noise"] = {{"model", "sigma^2(tau) = q/tau^2 + w/tau + f + r*tau per axis, fitted to the segments' Allan variance"},
                 {"arw_deg_rthr", to_json(Eigen::Vector3d(nf.w.cwiseSqrt() * units::kDegPerRad * 60.0))},
@@ -122,6 +123,8 @@ Json angle_calibration_to_json(const calib::AngleMethodResult& r, const std::vec
   j["condition_number"] = r.condition_number;
   j["chi2"] = to_json(r.chi2);
   j["dof"] = r.dof;
+  j["suspect"] = r.check.suspect;
+  j["residual_check"] = residual_check_to_json(r.check);
   std::vector<Eigen::Vector3d> res, sig;
   for (const auto& x : r.residuals) {
     res.push_back(x.residual_rad);
@@ -144,8 +147,11 @@ Json rigid_calibration_to_json(const calib::RigidAlignmentResult& r, const Eigen
   j["rotation_vector_deg"] = vec_deg(r.rotation_vector_rad);
   j["sigma"]["rotation_deg"] = vec_deg(r.sigma_delta_rad);
   j["rotation_covariance_deg2"] = to_json(Eigen::Matrix3d(r.covariance_rad2 * units::kDegPerRad * units::kDegPerRad));
+  j["condition_number"] = r.condition_number;
   j["chi2"] = r.chi2;
   j["dof"] = r.dof;
+  j["suspect"] = r.check.suspect;
+  j["residual_check"] = residual_check_to_json(r.check);
   std::vector<Eigen::Vector3d> sig;
   for (const auto& x : rotations) sig.push_back(x.noise_var_rad2.cwiseMax(0.0).cwiseSqrt());
   j["rotations"] = rotations_to_json(rotations, r.residuals, sig);

@@ -6,6 +6,11 @@
 
 namespace imualign::io {
 
+Json residual_check_to_json(const ResidualCheck& c) {
+  return {{"tested", c.tested}, {"chi2", c.chi2},           {"dof", c.dof},
+          {"p_value", c.p_value}, {"suspect", c.suspect}, {"summary", c.summary}};
+}
+
 Json decomposition_to_json(const MisalignmentDecomposition& d) {
   Json j;
   j["scale"] = to_json(d.scale);

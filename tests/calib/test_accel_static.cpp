@@ -141,6 +141,8 @@ class EveryStaticMethod : public ::testing::TestWithParam<calib::AccelMethod> {}
 
 TEST_P(EveryStaticMethod, RecoversSimulatedTruthWithinReportedSigma100Seeds) {
   test::ZSquared z;
+  int suspect = 0;
+  double chi2 = 0.0, dof = 0.0;
   for (std::uint64_t seed = 1; seed <= 100; ++seed) {
     auto o = test::field_truth(GetParam() == calib::AccelMethod::kSixPosition ? 6 : 16, seed);
     std::vector<std::string> labels;
@@ -159,7 +161,18 @@ TEST_P(EveryStaticMethod, RecoversSimulatedTruthWithinReportedSigma100Seeds) {
     z.add(r.b_a_m_s2, o.b_accel_m_s2, r.sigma_b_m_s2);
     if (GetParam() == calib::AccelMethod::kLeastSquares) {
       EXPECT_LT(std::fabs(r.M_a(1, 0)) + std::fabs(r.M_a(2, 0)) + std::fabs(r.M_a(2, 1)), 1e-12);  // frame convention
+      ASSERT_TRUE(r.check.tested);
+      EXPECT_GT(r.condition_number, 1.0);
+      suspect += r.check.suspect;
+      chi2 += r.check.chi2;
+      dof += r.check.dof;
+    } else {
+      EXPECT_FALSE(r.check.tested) << "an exact fit has nothing to test";
     }
+  }
+  if (GetParam() == calib::AccelMethod::kLeastSquares) {
+    EXPECT_NEAR(chi2 / dof, 1.0, 0.2);  // 700 dof: 1 sigma 0.05
+    EXPECT_LE(suspect, 2);              // 0.1 false alarms expected
   }
   // Mean z^2 over 100 seeds x 9-12 entries: 1 for a consistent uncertainty.
   EXPECT_GT(z.mean(), 0.7) << z.n;
@@ -195,6 +208,22 @@ TEST_P(EveryStaticMethod, RefusesTooFewPoses) {
     EXPECT_THAT(e.what(), GetParam() == calib::AccelMethod::kSixPosition ? HasSubstr("no static pose labelled 'x_p'; record it")
                                                                          : HasSubstr("Record more static poses"));
   }
+}
+
+TEST(AccelStatic, APoseThatMovedIsFlaggedSuspectUnlessTheModelErrorCoversIt) {
+  const auto o = test::field_truth(16, 5);
+  auto poses = holds(sim::simulate_imu_poses(o));
+  calib::AccelStaticOptions ao;
+  ao.gravity_m_s2 = o.gravity_m_s2;
+  EXPECT_FALSE(calib::calibrate_accel_static(poses, ao).check.suspect);
+  poses[4].mean_accel_m_s2 *= 1.003;  // 0.03 m/s^2 on |f| (a bump, a lean); pose-mean noise 0.0014 m/s^2
+  const auto r = calib::calibrate_accel_static(poses, ao);
+  EXPECT_TRUE(r.check.suspect) << r.check.summary;
+  EXPECT_THAT(r.notes.back(), HasSubstr("or a pose was not still"));
+  ao.model_error_m_s2 = 0.03;
+  const auto accepted = calib::calibrate_accel_static(poses, ao);
+  EXPECT_FALSE(accepted.check.suspect) << accepted.check.summary;
+  EXPECT_THAT(accepted.check.summary, HasSubstr("and a model error of 0.03 m/s^2"));
 }
 
 INSTANTIATE_TEST_SUITE_P(Accel, EveryStaticMethod,

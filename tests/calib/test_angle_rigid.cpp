@@ -73,6 +73,8 @@ TEST(AngleMethod, NoiseFreeTurnsGiveMExactly) {
 TEST(AngleMethod, RecoversTruthWithinReportedSigma100Seeds) {
   const auto g = gyro_truth();
   test::ZSquared z;
+  int suspect = 0;
+  double chi2 = 0.0, dof = 0.0;
   for (std::uint64_t seed = 1; seed <= 100; ++seed) {
     const auto rot = turns(g, 0.002, seed, kXYZ);
     calib::AngleMethodOptions o;
@@ -80,9 +82,30 @@ TEST(AngleMethod, RecoversTruthWithinReportedSigma100Seeds) {
     const auto r = calib::calibrate_angles(rot, o);
     z.add(r.model.M, g.M, r.sigma_M);
     z.add(r.model.b_rad_s, g.b_rad_s, r.sigma_b_rad_s);
+    ASSERT_TRUE(r.check.tested);
+    suspect += r.check.suspect;
+    chi2 += r.chi2.sum();
+    dof += 3 * r.dof;
   }
   EXPECT_GT(z.mean(), 0.75);
   EXPECT_LT(z.mean(), 1.3);
+  // Residual check on consistent data: chi2 / dof near 1 (600 dof: 1 sigma 0.06) and about
+  // 0.3 false alarms expected at p < 1e-3 on three axes (P(> 2) = 0.004).
+  EXPECT_NEAR(chi2 / dof, 1.0, 0.2);
+  EXPECT_LE(suspect, 2);
+}
+
+TEST(AngleMethod, AWrongReferenceAngleIsFlaggedSuspect) {
+  const auto g = gyro_truth();
+  auto rot = turns(g, 0.002, 7, kXYZ);
+  calib::AngleMethodOptions o;
+  o.estimate_bias = true;
+  EXPECT_FALSE(calib::calibrate_angles(rot, o).check.suspect);
+  rot[2].reference_rad *= 92.0 / 90.0;  // the stop was at 92 deg, the table says 90 (1 sigma of a turn: 0.2 deg)
+  const auto r = calib::calibrate_angles(rot, o);
+  EXPECT_TRUE(r.check.suspect) << r.check.summary;
+  EXPECT_THAT(r.check.summary, HasSubstr("on axis y"));
+  EXPECT_THAT(r.notes.front(), HasSubstr("SUSPECT: chi2"));
 }
 
 TEST(AngleMethod, RefusesCoplanarAxesAndTooFewRotations) {
@@ -113,7 +136,8 @@ TEST(RigidAlignment, ExactFromTwoAxesWithoutNoise) {
 TEST(RigidAlignment, RecoversRotationWithinReportedSigma100Seeds) {
   TriadModel g;
   g.M = rotation_from_vector(Eigen::Vector3d(0.02, -0.015, 0.03));
-  double chi2 = 0.0;
+  double chi2 = 0.0, res_chi2 = 0.0, res_dof = 0.0;
+  int suspect = 0;
   for (std::uint64_t seed = 1; seed <= 100; ++seed) {
     std::vector<calib::VectorObservation> obs;
     for (const auto& r : turns(g, 0.002, seed, kXYZ)) {
@@ -122,9 +146,33 @@ TEST(RigidAlignment, RecoversRotationWithinReportedSigma100Seeds) {
     const auto r = calib::solve_rigid_alignment(obs);
     const Eigen::Vector3d delta = vector_from_rotation(g.M * r.R_sensor_ref.transpose());  // R_true = exp(delta) R
     chi2 += delta.dot(r.covariance_rad2.inverse() * delta);
+    res_chi2 += r.chi2;
+    res_dof += r.dof;
+    suspect += r.check.suspect;
+    EXPECT_NEAR(r.condition_number, 1.0, 1e-9) << "three perpendicular axes: information 2 I";
   }
   EXPECT_GT(chi2 / 100.0, 3.0 * 0.75);  // chi^2 with 3 degrees of freedom per seed
   EXPECT_LT(chi2 / 100.0, 3.0 * 1.3);
+  EXPECT_NEAR(res_chi2 / res_dof, 1.0, 0.15);  // residual check: 1500 dof, 1 sigma 0.04
+  EXPECT_LE(suspect, 2);                       // 0.1 false alarms expected
+}
+
+TEST(RigidAlignment, AScaleErrorTheRigidModelCannotFitIsFlaggedSuspect) {
+  TriadModel g;
+  g.M = rotation_from_vector(Eigen::Vector3d(0.02, -0.015, 0.03));
+  for (double scale : {1.0, 1.01}) {
+    TriadModel s = g;
+    s.M = g.M * Eigen::Vector3d(scale, 1.0, 1.0).asDiagonal();  // 1 % scale error on x: 0.9 deg on a 90 deg turn
+    std::vector<calib::VectorObservation> obs;
+    for (const auto& r : turns(s, 0.002, 11, kXYZ)) {
+      obs.push_back({r.label, r.integrated_rad, r.reference_rad, std::sqrt(r.noise_var_rad2(0))});
+    }
+    const auto r = calib::solve_rigid_alignment(obs);
+    EXPECT_EQ(r.check.suspect, scale != 1.0) << r.check.summary;
+    if (r.check.suspect) {
+      EXPECT_THAT(r.notes, ::testing::Contains(HasSubstr("use the angle method")));
+    }
+  }
 }
 
 TEST(RigidAlignment, RefusesParallelAxes) {

@@ -19,6 +19,8 @@ using ::testing::HasSubstr;
 
 TEST(FieldCalibration, RecoversSimulatedTruthWithinReportedSigma100Seeds) {
   test::ZSquared za, zg, zb;
+  int suspect_accel = 0, suspect_gyro = 0;
+  double chi2_gyro = 0.0, dof_gyro = 0.0;
   for (std::uint64_t seed = 1; seed <= 100; ++seed) {
     const auto o = test::field_truth(20, seed);
     const auto sim = sim::simulate_imu_poses(o);
@@ -30,7 +32,18 @@ TEST(FieldCalibration, RecoversSimulatedTruthWithinReportedSigma100Seeds) {
     za.add(r.accel.b_a_m_s2, o.b_accel_m_s2, r.accel.sigma_b_m_s2);
     zg.add(r.gyro.model.M, o.gyro.M, r.gyro.sigma_M);
     zb.add(r.gyro.model.b_rad_s, o.gyro.b_rad_s, r.gyro.sigma_b_rad_s);
+    ASSERT_TRUE(r.accel.check.tested && r.gyro.check.tested);
+    suspect_accel += r.accel.check.suspect;
+    suspect_gyro += r.gyro.check.suspect;
+    chi2_gyro += r.gyro.check.chi2;
+    dof_gyro += r.gyro.check.dof;
   }
+  std::printf("field residual checks, 100 seeds: gyro chi2/dof %.3f, suspect accel %d, gyro %d\n", chi2_gyro / dof_gyro,
+              suspect_accel, suspect_gyro);
+  // The gyro check's noise is predicted, not fitted: chi2 / dof near 1 (2,900 dof: 1 sigma 0.026; measured 0.90, slightly conservative).
+  EXPECT_NEAR(chi2_gyro / dof_gyro, 1.0, 0.15);
+  EXPECT_LE(suspect_accel, 2);  // 0.1 false alarms expected for each
+  EXPECT_LE(suspect_gyro, 2);
   std::printf("field calibration, 100 seeds: mean z^2 accel %.3f (n %d), gyro M %.3f (n %d), gyro bias %.3f\n", za.mean(), za.n, zg.mean(), zg.n, zb.mean());
   EXPECT_GT(za.mean(), 0.6);
   EXPECT_LT(za.mean(), 1.5);
@@ -73,6 +86,22 @@ TEST(FieldCalibration, NoWorseThanImuTkOnTheT265Log) {
   EXPECT_LE(r.metrics.rms_norm_error_m_s2, tk.rms_norm_error_m_s2);
   EXPECT_LE(r.metrics.rms_direction_error_rad, tk.rms_direction_error_rad);
   EXPECT_LT(r.metrics.rms_norm_error_m_s2, 0.1 * raw.rms_norm_error_m_s2);
+}
+
+TEST(FieldCalibration, AShockDuringAMoveIsFlaggedSuspect) {
+  const auto o = test::field_truth(20, 3);
+  auto sim = sim::simulate_imu_poses(o);
+  calib::FieldCalibrationOptions fo;
+  fo.accel.gravity_m_s2 = o.gravity_m_s2;
+  EXPECT_FALSE(calib::field_calibrate(sim.log, fo).gyro.check.suspect);
+  // A knock during the move after pose 10: 0.1 rad/s on x for 0.1 s (0.6 deg of false rotation).
+  const std::size_t i0 = sim.hold_first[10] + sim.hold_count[10] + 20;
+  for (std::size_t i = i0; i < i0 + 10; ++i) sim.log.gyro_rad_s[i].x() += 0.1;
+  const auto r = calib::field_calibrate(sim.log, fo);
+  EXPECT_TRUE(r.gyro.check.suspect) << r.gyro.check.summary;
+  EXPECT_THAT(r.gyro.notes.back(), HasSubstr("a move may hold a shock"));
+  fo.model_error_rad = units::deg_to_rad(1.0);
+  EXPECT_FALSE(calib::field_calibrate(sim.log, fo).gyro.check.suspect) << "accepted as model error";
 }
 
 TEST(FieldCalibration, RefusesTooFewPoses) {

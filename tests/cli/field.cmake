@@ -8,8 +8,16 @@ if(EXISTS ${t265}/t265_acc.mat)
     ARGS field-calibrate --imu-tk-acc ${t265}/t265_acc.mat --imu-tk-gyro ${t265}/t265_gyr.mat --rebuild-time
          --gravity-m-s2 9.8016 --compare-imu-tk-acc ${t265}/t265_test_imu_acc.calib
          --compare-imu-tk-gyro ${t265}/t265_test_imu_gyro.calib --out field_t265.json
-    STDOUT "static intervals.*imualign +rms\\(\\|a\\| - g\\) 0\\.018.*rms 0\\.[0-9]+ deg.*imu_tk +rms\\(\\|a\\| - g\\) 0\\.0185.*rms 1\\.7.*time rebuilt"
+    EXIT 3
+    STDOUT "static intervals.*imualign +rms\\(\\|a\\| - g\\) 0\\.018.*rms 0\\.[0-9]+ deg.*imu_tk +rms\\(\\|a\\| - g\\) 0\\.0185.*rms 1\\.7.*accelerometer: SUSPECT: chi2.*gyro: SUSPECT: chi2.*time rebuilt"
+    STDERR "field-calibrate: the result is SUSPECT \\(exit code 3\\)"
     MUST_EXIST field_t265.json)
+  # The T265's pose means scatter 0.006 m/s^2 and its moves 0.15 deg beyond white noise
+  # (docs/trust.md): accepted as model error, the same log passes the residual checks.
+  imualign_cli_test(NAME field.t265_model_error_accepted
+    ARGS field-calibrate --imu-tk-acc ${t265}/t265_acc.mat --imu-tk-gyro ${t265}/t265_gyr.mat --rebuild-time
+         --gravity-m-s2 9.8016 --accel-model-error-m-s2 0.006 --gyro-model-error-deg 0.15
+    STDOUT "accelerometer: chi2 [0-9.]+ for 36 degrees of freedom, p = [0-9.e-]+: the residuals are consistent with the noise of the pose means and a model error of 0\\.006 m/s\\^2\n  gyro: chi2 [0-9.]+ for 79 degrees of freedom.*consistent.*model error of 0\\.15 deg")
   imualign_cli_test(NAME field.t265_coarse_time_refused
     ARGS field-calibrate --imu-tk-acc ${t265}/t265_acc.mat --imu-tk-gyro ${t265}/t265_gyr.mat --out field_bad.json
     EXIT 1 STDERR "t265_acc.mat.*:3:1: column 't_s': time must increase strictly.*repeated time stamp.*--rebuild-time"

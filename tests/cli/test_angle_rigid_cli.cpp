@@ -3,6 +3,8 @@
 // reference angles (the step a user does by hand), and calibrated with
 // `imualign calibrate --method angle` (general M) and `--method rigid` (M a rotation).
 // The calibration files must agree with the simulated truth within 4 reported sigma.
+// Also the residual check on the command line (exit 3 when SUSPECT) for these and for
+// calibrate-accel.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -34,8 +36,10 @@ Eigen::Matrix3d matrix(const io::Json& j) {
   return m;
 }
 
-// Simulates, segments, fills the table and calibrates; returns the calibration JSON.
-io::Json session_calibration(const test::TempDir& dir, const TriadModel& truth, const std::string& method) {
+// Simulates, segments, fills the table (turn 3's reference angle times reference_error)
+// and calibrates, expecting `exit_code`; returns the calibration JSON.
+io::Json session_calibration(const test::TempDir& dir, const TriadModel& truth, const std::string& method,
+                             int exit_code = 0, double reference_error = 1.0) {
   const std::vector<Eigen::Vector3d> xyz = {Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ()};
   const test::TurnLog sim = test::turn_log(test::there_and_back(xyz), truth, 0.003, 0.02, 17);
   const std::string log = dir.file("turns.csv"), table = dir.file("turns_segments.csv");
@@ -55,7 +59,7 @@ io::Json session_calibration(const test::TempDir& dir, const TriadModel& truth, 
     if (s.kind != calib::SegmentKind::kRotation && s.kind != calib::SegmentKind::kConstantRate) continue;
     if (turn == sim.turn_rad.size()) break;
     s.reference_axis = sim.turn_rad[turn].normalized();
-    s.reference_angle_rad = sim.turn_rad[turn].norm();
+    s.reference_angle_rad = sim.turn_rad[turn].norm() * (turn == 2 ? reference_error : 1.0);
     s.label = "turn" + std::to_string(++turn);
   }
   EXPECT_EQ(turn, sim.turn_rad.size()) << "segment found every turn";
@@ -64,13 +68,22 @@ io::Json session_calibration(const test::TempDir& dir, const TriadModel& truth, 
   EXPECT_EQ(run("calibrate --method " + method + " --log " + log + " --segments-table " + table + " --out " + cal +
                     " --truth " + truth_path,
                 out),
-            0)
+            exit_code)
       << test::read_text(out);
   const std::string printed = test::read_text(out);
   EXPECT_NE(printed.find("Estimate vs truth"), std::string::npos) << printed;
+  EXPECT_NE(printed.find("residual check: " + std::string(exit_code == 3 ? "SUSPECT: chi2" : "chi2")), std::string::npos)
+      << printed;
+  if (exit_code == 3) {
+    EXPECT_NE(printed.find("calibrate: the result is SUSPECT (exit code 3)"), std::string::npos) << printed;
+  }
   const io::CalibrationFile file = io::read_calibration_file(cal);  // what `apply` reads
   EXPECT_EQ(file.method, method);
-  return io::read_json_file(cal);
+  const io::Json j = io::read_json_file(cal);
+  EXPECT_EQ(j["suspect"].get<bool>(), exit_code == 3);
+  EXPECT_EQ(j["residual_check"]["suspect"].get<bool>(), exit_code == 3);
+  EXPECT_TRUE(j["residual_check"]["tested"].get<bool>());
+  return j;
 }
 
 }  // namespace
@@ -109,4 +122,45 @@ TEST(CliAngleRigid, RigidMethodRecoversTheMountingRotationWithinReportedSigma) {
     EXPECT_LT(std::fabs(delta(i)), 4.0 * sig(i)) << "axis " << i;
     EXPECT_LT(std::fabs(est(i) - rot_rad(i)), 4.0 * sig(i) + 1e-6) << "axis " << i;
   }
+}
+
+// The residual check on the command line: a reference angle typed wrong (angle method) and
+// a triad with a scale error the rigid model cannot absorb are written, flagged SUSPECT
+// in the file and on stdout, and exit with 3.
+TEST(CliAngleRigid, AWrongReferenceAngleExitsSuspect) {
+  test::TempDir dir;
+  const io::Json j = session_calibration(dir, test::general_gyro(), "angle", 3, 92.0 / 90.0);
+  EXPECT_LT(j["residual_check"]["p_value"].get<double>(), 1e-3);
+}
+
+TEST(CliAngleRigid, RigidOnATriadWithScaleErrorExitsSuspect) {
+  test::TempDir dir;
+  TriadModel truth;
+  truth.M = rotation_from_vector(Eigen::Vector3d(0.01, -0.02, 0.015)) * Eigen::Vector3d(1.02, 1.0, 1.0).asDiagonal();
+  const io::Json j = session_calibration(dir, truth, "rigid", 3);
+  EXPECT_GT(j["residual_check"]["chi2"].get<double>(), 10.0 * j["residual_check"]["dof"].get<double>());
+}
+
+// calibrate-accel (least squares on the static poses of an IMU CSV) on a simulated session:
+// exit 0 with a passing residual check; with one pose leaning (|f| 0.3 % high, 20x the
+// pose-mean noise) exit 3 and SUSPECT, and exit 0 again when that level is accepted as
+// model error.
+TEST(CliAccel, ALeaningPoseExitsSuspect) {
+  test::TempDir dir;
+  const auto o = test::field_truth(16, 5);
+  auto sim = sim::simulate_imu_poses(o);
+  const std::string good = dir.file("poses.csv"), bad = dir.file("poses_bad.csv"), out = dir.file("out.txt");
+  io::write_imu_csv(good, sim.log);
+  for (std::size_t i = sim.hold_first[4]; i < sim.hold_first[4] + sim.hold_count[4]; ++i) sim.log.accel_m_s2[i] *= 1.003;
+  io::write_imu_csv(bad, sim.log);
+  const std::string common = " --gravity-m-s2 9.80665";
+  EXPECT_EQ(run("calibrate-accel --log " + good + common, out), 0) << test::read_text(out);
+  EXPECT_NE(test::read_text(out).find("residual check: chi2"), std::string::npos) << test::read_text(out);
+  EXPECT_EQ(run("calibrate-accel --log " + bad + common, out), 3) << test::read_text(out);
+  const std::string printed = test::read_text(out);
+  EXPECT_NE(printed.find("residual check: SUSPECT: chi2"), std::string::npos) << printed;
+  EXPECT_NE(printed.find("calibrate-accel: the result is SUSPECT (exit code 3)"), std::string::npos) << printed;
+  EXPECT_EQ(run("calibrate-accel --log " + bad + common + " --model-error-m-s2 0.03", out), 0) << test::read_text(out);
+  EXPECT_EQ(run("calibrate-accel --log " + bad + common + " --suspect-p-value 0", out), 0) << test::read_text(out);
+  EXPECT_EQ(run("calibrate-accel --log " + bad + common + " --suspect-p-value 2", out), 2) << "out of range is a usage error";
 }

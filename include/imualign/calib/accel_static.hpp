@@ -23,6 +23,7 @@
 
 #include "imualign/calib/rate_table.hpp"
 #include "imualign/calib/static_detection.hpp"
+#include "imualign/core/residual_check.hpp"
 
 namespace imualign::calib {
 
@@ -118,6 +119,10 @@ struct AccelCalibration {
   std::vector<PoseResidual> residuals;
   double chi2 = 0.0;
   int dof = 0;
+  // Least squares: chi2 of the gravity-norm residuals against each pose's own noise (not
+  // the inflated weights), dof = poses - 9; six-position: untested (an exact fit).
+  ResidualCheck check;
+  double condition_number = 0.0;  // least squares: of the column-normalised weighted Jacobian
   double rms_norm_error_m_s2 = 0.0;  // rms of |f_k| - g over the poses
   // Least squares: the 9 parameters (a_yz, a_zy, a_zx, s_x, s_y, s_z, b_x, b_y, b_z) and
   // the 1-sigma of each pose's |f| used as its weight (noise plus any extra scatter).
@@ -132,6 +137,10 @@ struct AccelStaticOptions {
   double gravity_m_s2 = 9.80665;  // local gravity: give your site's value (it sets the scale)
   int min_poses = 9;              // least squares: 9 parameters need at least 9 poses (12-20 recommended)
   double max_condition = 1e4;     // of the column-normalised weighted Jacobian
+  double suspect_p_value = kDefaultSuspectPValue;  // residual check threshold (core/residual_check.hpp)
+  // Unmodelled error accepted by the residual check: added in quadrature to each pose's
+  // noise (1 sigma of |f|). 0: the check is against the noise alone.
+  double model_error_m_s2 = 0.0;
 };
 
 // Six-position (poses labelled x_p, x_a, y_p, y_a, z_p, z_a: the Ferraris accelerometer
@@ -146,6 +155,10 @@ void set_accel_parameters(AccelCalibration& r, const Eigen::Matrix<double, 9, 1>
 // Recomputes A_a, the decomposition and sigmas from M_a and the covariance, and the pose
 // residuals and rms.
 void update_accel_residuals(AccelCalibration& r, const std::vector<StaticInterval>& poses, double gravity_m_s2);
+
+// Least squares: the residual check of r (see AccelCalibration::check) from its pose
+// residuals; six-position: untested. Adds a note when suspect (replacing an earlier one).
+void update_accel_check(AccelCalibration& r, double suspect_p_value, double model_error_m_s2);
 
 AccelCalibration calibrate_accel_static(const std::vector<StaticInterval>& poses, const AccelStaticOptions& options = {});
 

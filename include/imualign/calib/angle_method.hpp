@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "imualign/calib/rate_table.hpp"
+#include "imualign/core/residual_check.hpp"
 
 namespace imualign::calib {
 
@@ -50,6 +51,7 @@ struct AngleMethodOptions {
   bool estimate_bias = false;                              // b as an unknown (needs K >= 4)
   Eigen::Vector3d bias_rad_s = Eigen::Vector3d::Zero();    // known bias (e.g. from a static interval) otherwise
   double max_condition = 1e6;                              // of the angle-normalised design matrix
+  double suspect_p_value = kDefaultSuspectPValue;          // residual check threshold (core/residual_check.hpp)
 };
 
 struct AngleResidual {
@@ -71,6 +73,7 @@ struct AngleMethodResult {
   std::vector<AngleResidual> residuals;
   Eigen::Vector3d chi2 = Eigen::Vector3d::Zero();
   int dof = 0;
+  ResidualCheck check;  // chi2 per channel against the rotations' angle random walk
   double max_noncommutativity_rad = 0.0;
   std::vector<std::string> notes;
 };

@@ -29,6 +29,7 @@
 
 #include "imualign/calib/accel_static.hpp"
 #include "imualign/calib/static_detection.hpp"
+#include "imualign/core/residual_check.hpp"
 #include "imualign/io/imu_log.hpp"
 
 namespace imualign::calib {
@@ -43,6 +44,10 @@ struct FieldCalibrationOptions {
   // non-orthogonality weakly determined, and the gravity directions between poses pin it.
   bool joint_refinement = true;
   double max_condition = 1e4;  // of the column-normalised Jacobian of the gyro stage
+  double suspect_p_value = kDefaultSuspectPValue;  // gyro residual check threshold (the accelerometer's is in accel)
+  // Unmodelled error accepted by the gyro residual check: 1 sigma per component of the
+  // gravity-direction residual of a move (rad), added in quadrature. 0: noise alone.
+  double model_error_rad = 0.0;
 };
 
 struct GyroFieldCalibration {
@@ -62,6 +67,12 @@ struct GyroFieldCalibration {
   Eigen::Vector3d bias_var_rad2_s2 = Eigen::Vector3d::Zero();  // variance of the pooled static bias
   std::vector<double> parameters;                     // (yz, zy, zx, xz, xy, yx, sx, sy, sz[, bx, by, bz])
   int moves = 0;
+  double condition_number = 0.0;                      // of the column-normalised Jacobian of the gyro stage
+  // chi2 of the gravity-direction residuals against the noise predicted before the fit:
+  // per move and per component (u_k - u_k+1 has 2 degrees of freedom), the direction
+  // noise of both pose means (accelerometer noise / g) plus the gyro's angle random walk
+  // and bias uncertainty over the move; dof = 2 moves - parameters.
+  ResidualCheck check;
   std::vector<std::string> notes;
 };
 

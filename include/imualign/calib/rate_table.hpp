@@ -15,6 +15,7 @@
 
 #include "imualign/calib/segment.hpp"
 #include "imualign/core/decomposition.hpp"
+#include "imualign/core/residual_check.hpp"
 #include "imualign/core/sensor_model.hpp"
 
 namespace imualign::calib {
@@ -33,7 +34,7 @@ struct RateTableOptions {
   double max_condition = 1e3;
   // Least squares: the result is flagged suspect when the residuals' chi-squared on an axis
   // has a p-value below this (residuals inconsistent with the segments' noise).
-  double suspect_p_value = 1e-3;
+  double suspect_p_value = kDefaultSuspectPValue;
 };
 
 // 1-sigma uncertainties of the decomposed terms (same layout as MisalignmentDecomposition).
@@ -70,6 +71,7 @@ struct RateTableResult {
   int dof = 0;                                      // per channel: used segments - 4 (least squares)
   Eigen::Vector3d chi2_p_value = Eigen::Vector3d::Ones();  // P(chi2_dof > chi2) per channel
   bool suspect = false;                             // some p-value below options.suspect_p_value
+  ResidualCheck check;                              // the same test, worst channel (least squares)
   std::vector<std::string> notes;                   // assumptions and warnings, for the user
 };
 

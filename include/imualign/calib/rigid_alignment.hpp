@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "imualign/calib/rate_table.hpp"
+#include "imualign/core/residual_check.hpp"
 
 namespace imualign::calib {
 
@@ -31,6 +32,7 @@ struct VectorObservation {
 
 struct RigidAlignmentOptions {
   double min_axis_angle_rad = 0.08726646259971647;  // 5 deg: two axes closer than this count as parallel
+  double suspect_p_value = kDefaultSuspectPValue;    // residual check threshold (core/residual_check.hpp)
 };
 
 struct RigidAlignmentResult {
@@ -46,6 +48,10 @@ struct RigidAlignmentResult {
   std::vector<Eigen::Vector3d> residuals;                      // G_k - R w_k
   double chi2 = 0.0;
   int dof = 0;                                                 // 3 K - 3
+  ResidualCheck check;                                         // chi2 against the observations' sigma
+  // Of the information matrix sum (I - u u^T) over the unit reference directions u: 2 for
+  // two perpendicular axes, growing without bound as the axes approach parallel.
+  double condition_number = 0.0;
   std::vector<std::string> notes;
 };
 

@@ -8,12 +8,15 @@
 #include <string>
 
 #include "imualign/core/decomposition.hpp"
+#include "imualign/core/residual_check.hpp"
 #include "imualign/core/sensor_model.hpp"
 #include "imualign/io/json.hpp"
 
 namespace imualign::io {
 
 Json decomposition_to_json(const MisalignmentDecomposition& d);
+// {"tested", "chi2", "dof", "p_value", "suspect", "summary"} (core/residual_check.hpp).
+Json residual_check_to_json(const ResidualCheck& c);
 // Writes M, A, bias_dps and decomposition into `out`.
 void write_model(Json& out, const TriadModel& model);
 // Reads M and bias_dps from an object (the top level of a truth or calibration file).
