@@ -130,7 +130,15 @@ std::string calibration_html(const CalibrationSection& c, const DatasheetLimits&
   std::ostringstream o;
   o << "<h2 id=\"calibration\">Calibration (" << escape(c.method) << ")</h2>\n"
     << "<p class=\"note\">Model: G = M &omega;<sub>global</sub> + b; correction &omega;<sub>global</sub> = A (G &minus; b), A = M<sup>-1</sup>.</p>\n";
-  if (c.suspect) o << "<p class=\"fail\">SUSPECT: the residuals are inconsistent with the segments' noise (chi-squared p-value below the limit).</p>\n";
+  if (c.suspect) {
+    o << "<p class=\"fail\">"
+      << escape(c.check_summary.empty()
+                    ? "SUSPECT: the residuals are inconsistent with the noise (chi-squared p-value below the limit)."
+                    : c.check_summary)
+      << "</p>\n";
+  } else if (!c.check_summary.empty()) {
+    o << "<p class=\"note\">Residual check: " << escape(c.check_summary) << "</p>\n";
+  }
   o << matrix_table(c.M, "M (dimensionless)") << matrix_table(c.A, "A = M^-1 (dimensionless)");
   o << "<table><caption>Bias</caption><tr><th></th><th>x</th><th>y</th><th>z</th></tr><tr><td class=\"l\">b, deg/s</td>";
   for (int i = 0; i < 3; ++i) o << "<td>" << fmt(units::rad_s_to_dps(c.bias_rad_s(i)), 6) << "</td>";
@@ -359,6 +367,7 @@ CalibrationSection calibration_section(const calib::RateTableResult& r) {
   c.chi2 = r.chi2;
   c.dof = r.dof;
   c.suspect = r.suspect;
+  c.check_summary = r.check.summary;
   c.notes = r.notes;
   return c;
 }
@@ -397,7 +406,11 @@ CalibrationSection calibration_section_from_json(const io::Json& j, const std::s
       c.residuals.push_back(r);
     }
   }
-  if (f.has("chi2")) c.chi2 = f.vector3("chi2");
+  if (f.has("chi2") && j["chi2"].is_array()) c.chi2 = f.vector3("chi2");  // per axis; rigid writes one number
+  if (j.contains("residual_check") && j["residual_check"].is_object() && j["residual_check"].contains("summary") &&
+      j["residual_check"]["summary"].is_string()) {
+    c.check_summary = j["residual_check"]["summary"].get<std::string>();
+  }
   c.dof = static_cast<int>(f.number_or("dof", 0));
   c.suspect = j.contains("suspect") && j["suspect"].is_boolean() && j["suspect"].get<bool>();
   if (j.contains("notes") && j["notes"].is_array()) {

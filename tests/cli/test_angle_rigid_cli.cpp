@@ -139,6 +139,11 @@ TEST(CliAngleRigid, RigidOnATriadWithScaleErrorExitsSuspect) {
   truth.M = rotation_from_vector(Eigen::Vector3d(0.01, -0.02, 0.015)) * Eigen::Vector3d(1.02, 1.0, 1.0).asDiagonal();
   const io::Json j = session_calibration(dir, truth, "rigid", 3);
   EXPECT_GT(j["residual_check"]["chi2"].get<double>(), 10.0 * j["residual_check"]["dof"].get<double>());
+  // The HTML report of that file says so (and reads the rigid file's one-number chi2).
+  const std::string html = dir.file("report.html");
+  EXPECT_EQ(run("report --calibration " + dir.file("cal_rigid.json") + " --out " + html, dir.file("report.txt")), 0)
+      << test::read_text(dir.file("report.txt"));
+  EXPECT_NE(test::read_text(html).find("<p class=\"fail\">SUSPECT: chi2"), std::string::npos);
 }
 
 // calibrate-accel (least squares on the static poses of an IMU CSV) on a simulated session:

@@ -56,6 +56,7 @@ struct CalibrationSection {
   Eigen::Vector3d chi2 = Eigen::Vector3d::Zero();
   int dof = 0;
   bool suspect = false;
+  std::string check_summary;  // the residual check in words (docs/trust.md); empty in files without one
   std::vector<std::string> notes;
   std::optional<io::AccelModel> accel;
 };
