@@ -530,12 +530,9 @@ void update_accel_check(AccelCalibration& r, double suspect_p_value, double mode
   against << "the noise of the pose means";
   if (model_error_m_s2 > 0) against << " and a model error of " << model_error_m_s2 << " m/s^2";
   r.check = chi2_check(chi2, static_cast<int>(r.residuals.size()) - 9, suspect_p_value, against.str());
-  std::erase_if(r.notes, [](const std::string& s) { return s.rfind("SUSPECT:", 0) == 0; });  // from an earlier call
-  if (r.check.suspect) {
-    r.notes.push_back(r.check.summary +
-                      "; the accelerometer has errors the 9-parameter model does not describe (temperature drift, "
-                      "non-linearity) or a pose was not still; look at the pose residuals");
-  }
+  note_suspect(r.notes, r.check,
+               "the accelerometer has errors the 9-parameter model does not describe (temperature drift, "
+               "non-linearity) or a pose was not still; look at the pose residuals");
 }
 
 AccelCalibration calibrate_accel_static(const std::vector<StaticInterval>& poses, const AccelStaticOptions& o) {

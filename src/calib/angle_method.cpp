@@ -129,11 +129,9 @@ AngleMethodResult calibrate_angles(const std::vector<AngleRotation>& rot, const 
   out.dof = K - P;
   out.check = weighted ? chi2_check_per_axis(out.chi2, out.dof, o.suspect_p_value, "the angle random walk over each rotation")
                        : untested_check("the rotations have no noise estimate");
-  if (out.check.suspect) {
-    out.notes.push_back(out.check.summary +
-                        "; a reference angle or axis may be wrong, or a rotation was not about a fixed axis: look at the "
-                        "rotation residuals");
-  }
+  note_suspect(out.notes, out.check,
+               "a reference angle or axis may be wrong, or a rotation was not about a fixed axis: look at the rotation "
+               "residuals");
   if (!weighted) out.notes.push_back("rotations have no noise estimate: unweighted least squares, uncertainties are 0");
   if (!o.estimate_bias) out.notes.push_back("bias given (not estimated); its error enters M through b T_k");
   out.notes.push_back("exact only for rotations about fixed axes (E11-E13): see noncommutativity per rotation");

@@ -196,12 +196,9 @@ void update_gyro_check(const io::ImuLog& log, const std::vector<StaticInterval>&
   against << "the accelerometer and gyro noise over each move";
   if (o.model_error_rad > 0) against << " and a model error of " << units::rad_to_deg(o.model_error_rad) << " deg";
   r.check = chi2_check(chi2, 2 * static_cast<int>(iv.size() - 1) - parameters, o.suspect_p_value, against.str());
-  std::erase_if(r.notes, [](const std::string& s) { return s.rfind("SUSPECT:", 0) == 0; });  // from an earlier stage
-  if (r.check.suspect) {
-    r.notes.push_back(r.check.summary +
-                      "; a move may hold a shock or a saturated turn, the time stamps may be wrong, or the gyro has errors "
-                      "the model does not describe; look at the direction error per move");
-  }
+  note_suspect(r.notes, r.check,
+               "a move may hold a shock or a saturated turn, the time stamps may be wrong, or the gyro has errors the "
+               "model does not describe; look at the direction error per move");
 }
 
 }  // namespace

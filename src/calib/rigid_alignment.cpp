@@ -60,11 +60,9 @@ RigidAlignmentResult solve_rigid_alignment(const std::vector<VectorObservation>&
   r.condition_number = ev(2) / ev(0);
   r.check = weighted ? chi2_check(r.chi2, r.dof, o.suspect_p_value, "the angle random walk over each rotation")
                      : untested_check("the observations have no noise estimate");
-  if (r.check.suspect) {
-    r.notes.push_back(r.check.summary +
-                      "; if the triad has scale or non-orthogonality errors, use the angle method (general M); "
-                      "otherwise a reference angle or axis may be wrong");
-  }
+  note_suspect(r.notes, r.check,
+               "if the triad has scale or non-orthogonality errors, use the angle method (general M); otherwise a "
+               "reference angle or axis may be wrong");
   if (weighted) {
     r.covariance_rad2 = F.inverse();  // Shuster and Oh 1981 (Fisher information of Wahba's problem)
     r.sigma_delta_rad = r.covariance_rad2.diagonal().cwiseSqrt();

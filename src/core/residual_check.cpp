@@ -21,6 +21,11 @@ std::string describe(const ResidualCheck& c, const std::string& channel, const s
 
 }  // namespace
 
+void note_suspect(std::vector<std::string>& notes, const ResidualCheck& check, const std::string& advice) {
+  std::erase_if(notes, [](const std::string& s) { return s.rfind("SUSPECT:", 0) == 0; });
+  if (check.suspect) notes.push_back(check.summary + "; " + advice);
+}
+
 ResidualCheck untested_check(const std::string& why) {
   ResidualCheck c;
   c.summary = "not tested: " + why;

@@ -8,6 +8,7 @@
 // segment, a wrong reference, an unmodelled sensor error): the estimate is SUSPECT.
 #include <Eigen/Core>
 #include <string>
+#include <vector>
 
 namespace imualign {
 
@@ -34,5 +35,10 @@ ResidualCheck chi2_check_per_axis(const Eigen::Vector3d& chi2, int dof, double s
 
 // A check that could not run, and why (shown to the user).
 ResidualCheck untested_check(const std::string& why);
+
+// Keeps the result's notes in step with its check: removes an earlier "SUSPECT: ..." note
+// and, when the check is suspect, adds its summary followed by "; " and `advice` (what to
+// look at or change).
+void note_suspect(std::vector<std::string>& notes, const ResidualCheck& check, const std::string& advice);
 
 }  // namespace imualign
