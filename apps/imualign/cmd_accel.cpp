@@ -52,6 +52,8 @@ int run_accel(const AccelFlags& f) {
                 r.sigma_b_g(1), r.sigma_b_g(2));
     print3("  R_g", r.sigma_R_g);
     print3("  K_ga", r.sigma_K_ga);
+    std::printf("residual check: not tested: the Ferraris closed form fits its six poses and three rotations exactly "
+                "(no redundancy); use --log with 9 or more poses for a tested least-squares fit\n");
     return 0;
   }
   if (f.log.empty()) throw std::invalid_argument("give --imucal (Ferraris session) or --log (IMU CSV)");

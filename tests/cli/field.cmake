@@ -30,5 +30,5 @@ set(imucal ${IMUALIGN_SHARED_DATA}/imucal)
 if(EXISTS ${imucal}/annotated_session.csv)
   imualign_cli_test(NAME accel.imucal_ferraris
     ARGS calibrate-accel --imucal ${imucal}/annotated_session.csv --sample-rate-hz 204.8 --gravity-m-s2 9.81
-    STDOUT "K_a\n +208\\.5456726376261.*b_g +1\\.96068620443173")
+    STDOUT "K_a\n +208\\.5456726376261.*b_g +1\\.96068620443173.*residual check: not tested: the Ferraris closed form")
 endif()
