@@ -188,6 +188,8 @@ void update_gyro_check(const io::ImuLog& log, const std::vector<StaticInterval>&
     const Eigen::Vector3d u0 = accel.calibrate(iv[k].mean_accel_m_s2).normalized();
     const Eigen::Vector3d u1 = accel.calibrate(iv[k + 1].mean_accel_m_s2).normalized();
     const double T = log.t_s[i1] - log.t_s[i0];
+    // Per-component variance of r_k = R_k^T u_k - u_k+1 (Tedaldi et al. eq. 14; docs/trust.md):
+    // direction noise of both poses, ARW^2 T and sigma_b^2 T^2 over the move, model error.
     const double var =
         dir_var[k] + dir_var[k + 1] + arw2 * T + r.bias_var_rad2_s2.mean() * T * T + o.model_error_rad * o.model_error_rad;
     chi2 += (propagate_direction(q, u0) - u1).squaredNorm() / var;
