@@ -53,7 +53,7 @@ int run_accel(const AccelFlags& f) {
     print3("  R_g", r.sigma_R_g);
     print3("  K_ga", r.sigma_K_ga);
     std::printf("residual check: not tested: the Ferraris closed form fits its six poses and three rotations exactly "
-                "(no redundancy); use --log with 9 or more poses for a tested least-squares fit\n");
+                "(no redundancy); use --log with 10 or more poses (12-20 recommended) for a tested least-squares fit\n");
     return 0;
   }
   if (f.log.empty()) throw std::invalid_argument("give --imucal (Ferraris session) or --log (IMU CSV)");

@@ -311,9 +311,9 @@ RateTableResult calibrate_rate_table(const std::vector<Segment>& segments, const
   if (!have_noise) r.chi2.setZero();
   if (r.dof > 0 && have_noise) {
     for (int i = 0; i < 3; ++i) {
-      r.chi2_p_value(i) = chi2_sf(r.chi2(i), r.dof);  // consistency of the residuals with the noise
-      if (r.chi2_p_value(i) < options.suspect_p_value) {
-        r.suspect = true;
+      const ResidualCheck axis = chi2_check(r.chi2(i), r.dof, options.suspect_p_value, "the segments' noise");
+      r.chi2_p_value(i) = axis.p_value;  // consistency of the residuals with the noise
+      if (axis.suspect) {
         std::ostringstream msg;
         msg << "SUSPECT: the residuals on gyro " << kAxisNames[i] << " are inconsistent with the noise (chi2 "
             << r.chi2(i) << " for " << r.dof << " degrees of freedom, p = " << r.chi2_p_value(i)
@@ -326,6 +326,7 @@ RateTableResult calibrate_rate_table(const std::vector<Segment>& segments, const
                 ? chi2_check_per_axis(r.chi2, r.dof, options.suspect_p_value, "the segments' noise")
                 : untested_check(r.dof > 0 ? "the segments have no noise estimate"
                                            : std::string(method_name(options.method)) + " uses each segment once (no redundancy); least-squares tests its residuals");
+  r.suspect = r.check.suspect;  // one flag: the exit code, the JSON and the report agree
   if (options.method != RateTableMethod::kLeastSquares && used < static_cast<int>(segments.size())) {
     r.notes.push_back(std::to_string(static_cast<int>(segments.size()) - used) + " of " +
                       std::to_string(segments.size()) + " segments are not used by " + method_name(options.method) +

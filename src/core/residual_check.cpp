@@ -1,5 +1,6 @@
 #include "imualign/core/residual_check.hpp"
 
+#include <cmath>
 #include <sstream>
 
 #include "imualign/core/statistics.hpp"
@@ -38,8 +39,9 @@ ResidualCheck chi2_check(double chi2, int dof, double suspect_p_value, const std
   c.tested = true;
   c.chi2 = chi2;
   c.dof = dof;
-  c.p_value = chi2 >= 0 ? chi2_sf(chi2, dof) : 0.0;  // a NaN (or negative) chi2 means a broken fit
-  c.suspect = !(chi2 >= 0) || c.p_value < suspect_p_value;
+  // A NaN, infinite or negative chi2 means a broken fit: p = 0 (suspect unless the threshold is 0).
+  c.p_value = std::isfinite(chi2) && chi2 >= 0 ? chi2_sf(chi2, dof) : 0.0;
+  c.suspect = c.p_value < suspect_p_value;
   c.summary = describe(c, "", against);
   return c;
 }
@@ -49,7 +51,7 @@ ResidualCheck chi2_check_per_axis(const Eigen::Vector3d& chi2, int dof, double s
   ResidualCheck worst;
   for (int i = 0; i < 3; ++i) {
     ResidualCheck c = chi2_check(chi2(i), dof, suspect_p_value, against);
-    if (i == 0 || !(c.p_value >= worst.p_value)) {
+    if (i == 0 || c.p_value < worst.p_value) {
       worst = c;
       worst.summary = describe(c, std::string(" on axis ") + kAxisNames[i], against);
     }

@@ -42,5 +42,11 @@ TEST(ResidualCheck, NoRedundancyIsUntestedAndNaNIsSuspect) {
   EXPECT_FALSE(none.suspect);
   EXPECT_THAT(none.summary, HasSubstr("not tested: no redundancy"));
   EXPECT_TRUE(chi2_check(std::nan(""), 5, 1e-3, "the noise").suspect);
+  EXPECT_TRUE(chi2_check(INFINITY, 5, 1e-3, "the noise").suspect);
+  EXPECT_EQ(chi2_check(INFINITY, 5, 1e-3, "the noise").p_value, 0.0);
+  // A broken axis is the worst axis, whatever comes after it.
+  const ResidualCheck broken = chi2_check_per_axis(Eigen::Vector3d(std::nan(""), 1.0, 2.0), 2, 1e-3, "the noise");
+  EXPECT_TRUE(broken.suspect);
+  EXPECT_THAT(broken.summary, HasSubstr("on axis x"));
   EXPECT_FALSE(chi2_check(1e6, 5, 0.0, "the noise").suspect) << "threshold 0 switches the flag off";
 }

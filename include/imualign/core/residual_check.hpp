@@ -12,7 +12,8 @@
 
 namespace imualign {
 
-// Default threshold: with consistent data one estimate in a thousand is flagged.
+// Default threshold: on consistent data one test in a thousand fails (a per-axis check runs
+// three tests, so about three results in a thousand are flagged).
 inline constexpr double kDefaultSuspectPValue = 1e-3;
 
 struct ResidualCheck {
