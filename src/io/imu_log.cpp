@@ -268,7 +268,13 @@ ImucalSession read_imucal_annotated(const std::string& path) {
       return parse_finite(fields[k], path, ln, offsets[k] + 1, expected[c]);
     };
     s.part.emplace_back(fields[static_cast<std::size_t>(col[0])]);
-    s.sample.push_back(static_cast<long long>(num(1)));
+    const double sample = num(1);
+    if (!(std::fabs(sample) < 9e15) || sample != std::floor(sample)) {  // an integer a double holds exactly
+      const auto k = static_cast<std::size_t>(col[1]);
+      throw InputError(path, ln, offsets[k] + 1,
+                       "column 'samples': expected an integer sample index, found '" + std::string(fields[k]) + "'");
+    }
+    s.sample.push_back(static_cast<long long>(sample));
     s.accel_raw.emplace_back(num(2), num(3), num(4));
     s.gyro_raw.emplace_back(num(5), num(6), num(7));
     s.line.push_back(ln);

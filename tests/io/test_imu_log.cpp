@@ -84,3 +84,20 @@ TEST(ImuLog, ImuTkPairOfTheT265) {
   EXPECT_EQ(log.t_s.size(), 64797u);
   EXPECT_NEAR(1.0 / log.sample_interval_s, 199.8, 0.1);
 }
+
+// Found by fuzz_imu_log (seed fuzz/corpus/fuzz_imu_log/regression_sample_index_overflow.csv):
+// a sample index of 1e19 was cast to long long (undefined behaviour) instead of refused.
+TEST(ImuLog, ImucalSampleIndexOutOfRangeIsAnInputError) {
+  test::TempDir dir;
+  const std::string header = "part,samples,acc_x,acc_y,acc_z,gyr_x,gyr_y,gyr_z\n";
+  for (const char* index : {"10000000000000000000", "1.5", "nan"}) {
+    const std::string p = dir.write("s.csv", header + "x_p," + index + ",1,2,3,4,5,6\nx_p,1,1,2,3,4,5,6\n");
+    try {
+      io::read_imucal_annotated(p);
+      FAIL() << index;
+    } catch (const InputError& e) {
+      EXPECT_THAT(e.what(), HasSubstr("s.csv:2:5: column 'samples'")) << index;
+    }
+  }
+  EXPECT_NO_THROW(io::read_imucal_annotated(dir.write("ok.csv", header + "x_p,0,1,2,3,4,5,6\n")));
+}
