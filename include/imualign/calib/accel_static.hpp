@@ -117,7 +117,7 @@ struct AccelCalibration {
   Eigen::Matrix3d sigma_A = Eigen::Matrix3d::Zero();
   DecompositionSigma sigma_decomposition;
   std::vector<PoseResidual> residuals;
-  double chi2 = 0.0;
+  double chi2 = 0.0;  // least squares, with the fitting weights (noise plus any extra scatter: then = dof)
   int dof = 0;
   // Least squares: chi2 of the gravity-norm residuals against each pose's own noise (not
   // the inflated weights), dof = poses - 9; six-position: untested (an exact fit).

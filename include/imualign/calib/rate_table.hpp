@@ -70,8 +70,8 @@ struct RateTableResult {
   Eigen::Vector3d chi2 = Eigen::Vector3d::Zero();  // per channel, sum of (residual / sigma)^2 (least squares)
   int dof = 0;                                      // per channel: used segments - 4 (least squares)
   Eigen::Vector3d chi2_p_value = Eigen::Vector3d::Ones();  // P(chi2_dof > chi2) per channel
-  bool suspect = false;                             // some p-value below options.suspect_p_value
-  ResidualCheck check;                              // the same test, worst channel (least squares)
+  bool suspect = false;                             // = check.suspect (kept for the JSON key and Python)
+  ResidualCheck check;                              // per-channel test, worst channel (least squares)
   std::vector<std::string> notes;                   // assumptions and warnings, for the user
 };
 
