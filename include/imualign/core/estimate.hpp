@@ -1,0 +1,91 @@
+#pragma once
+// The calibration estimate (issue 11): one type for a sensor triad, whatever the method,
+// and the IMU calibration that holds a gyro and an accelerometer estimate and the gyro's
+// g-sensitivity. Every calibration method returns a TriadEstimate (plus its own extras in
+// its own result struct); every consumer (apply, export, report, firmware, Python) reads
+// an ImuCalibration. Model (docs/math.md, the triad model):
+//   measured = M * actual_global + bias            (M dimensionless, bias in SI)
+//   corrected_global = A * (measured - bias),  A = M^-1
+// For the gyro, g-sensitivity adds K_ga * corrected specific force to the measured rate:
+//   measured_rate = M_g * actual_rate + K_ga * corrected_f + bias_g
+//   corrected_rate = A_g * (measured_rate - K_ga * corrected_f - bias_g)
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "imualign/core/decomposition.hpp"
+#include "imualign/core/residual_check.hpp"
+
+namespace imualign {
+
+enum class SensorKind { kGyro, kAccelerometer };
+const char* sensor_kind_name(SensorKind kind);         // "gyro", "accelerometer"
+SensorKind parse_sensor_kind(const std::string& name);  // throws std::invalid_argument
+// SI unit of the bias and of the measured quantity: "rad/s" or "m/s^2".
+const char* si_unit(SensorKind kind);
+
+// One input of a calibration, for traceability: its role ("log", "schedule",
+// "segments_table", ...), the path as given, and the SHA-256 of its bytes.
+struct InputDigest {
+  std::string role;
+  std::string path;
+  std::string sha256;
+};
+
+// Where an estimate came from.
+struct Provenance {
+  std::string method;                // e.g. "least-squares", "angle", "rigid", "ferraris", "field"
+  std::vector<InputDigest> inputs;
+  std::string tool_version;          // IMUALIGN_VERSION of the build that computed it
+};
+
+// 1-sigma uncertainties of the decomposed terms (same layout as MisalignmentDecomposition).
+struct DecompositionSigma {
+  Eigen::Vector3d scale = Eigen::Vector3d::Zero();
+  Eigen::Vector3d axis_to_axis_rad = Eigen::Vector3d::Zero();
+  Eigen::Vector3d rotation_vector_rad = Eigen::Vector3d::Zero();
+  Eigen::Vector3d axis_to_frame_rad = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d phi_rad = Eigen::Matrix3d::Zero();
+};
+
+// The estimate of one triad.
+struct TriadEstimate {
+  SensorKind kind = SensorKind::kGyro;
+  Eigen::Matrix3d M = Eigen::Matrix3d::Identity();       // measured per unit actual (dimensionless)
+  Eigen::Vector3d bias_si = Eigen::Vector3d::Zero();      // rad/s (gyro) or m/s^2 (accelerometer)
+  Eigen::Matrix3d A = Eigen::Matrix3d::Identity();       // M^-1, the correction
+  // Covariance of the 12 parameters (M row-major, then bias in SI).
+  Eigen::Matrix<double, 12, 12> covariance = Eigen::Matrix<double, 12, 12>::Zero();
+  Eigen::Matrix3d sigma_M = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d sigma_bias_si = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d sigma_A = Eigen::Matrix3d::Zero();
+  MisalignmentDecomposition decomposition;
+  DecompositionSigma sigma_decomposition;
+  double condition_number = 0.0;  // of the method's design (see each method); 0 = not computed
+  ResidualCheck check;            // residuals against the noise predicted before the fit
+  std::vector<std::string> notes; // assumptions and warnings, for the user
+  Provenance provenance;
+};
+
+// The gyro's response to specific force (Ferraris/imucal K_ga, Kalibr's A matrix).
+struct GSensitivity {
+  Eigen::Matrix3d K_ga_rad_s_per_m_s2 = Eigen::Matrix3d::Zero();
+  Eigen::Matrix<double, 9, 9> covariance = Eigen::Matrix<double, 9, 9>::Zero();  // K_ga row-major
+  Provenance provenance;
+};
+
+// Everything known of one IMU's calibration. Both estimates map into the same frame,
+// named by `frame` (the platform or body frame the IMU is bolted to; "global" by default).
+// Temperature terms (bias and scale against temperature) are added by a later version.
+struct ImuCalibration {
+  std::string frame = "global";
+  std::optional<TriadEstimate> gyro;
+  std::optional<TriadEstimate> accel;
+  std::optional<GSensitivity> gyro_g_sensitivity;
+  bool suspect() const {
+    return (gyro && gyro->check.suspect) || (accel && accel->check.suspect);
+  }
+};
+
+}  // namespace imualign
