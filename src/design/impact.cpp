@@ -46,10 +46,15 @@ Impact evaluate_impact_of_magnitudes(const Eigen::Vector3d& misalignment_rad, co
   for (int i = 0; i < 3; ++i) {
     const double psi = misalignment_rad(i);
     const double perp = std::hypot(m((i + 1) % 3), m((i + 2) % 3));
-    r.on_axis_error(i) = std::fabs(m(i)) * 2.0 * std::pow(std::sin(psi / 2.0), 2);  // |m_i| (1 - cos Psi), (E5-E7)
-    r.cross_axis_total(i) = std::sin(psi) * perp;  // tilt toward the perpendicular motion (E8-E10)
+    // A tilted axis reads m_i cos Psi (docs/math.md E5): the on-axis part always shrinks the
+    // reading, by m_i (1 - cos Psi) written cancellation-free. The worst tilt direction is
+    // the one whose cross-axis part pushes the same way, sin Psi |m_perp| against the sign
+    // of m_i (for m_i = 0 either sign is as bad; the positive one is reported).
+    const double toward = m(i) > 0.0 ? -1.0 : 1.0;  // sign of the error in the worst direction
+    r.on_axis_error(i) = -m(i) * 2.0 * std::pow(std::sin(psi / 2.0), 2);  // m_i (cos Psi - 1), (E5-E7)
+    r.cross_axis_total(i) = toward * std::sin(psi) * perp;  // (E8-E10)
     r.error(i) = r.on_axis_error(i) + r.cross_axis_total(i);
-    r.reported(i) = m(i) + (m(i) >= 0.0 ? r.error(i) : -r.error(i));  // one direction that attains it
+    r.reported(i) = m(i) + r.error(i);  // one tilt direction that attains the worst |error|
   }
   return r;
 }

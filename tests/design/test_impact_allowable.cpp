@@ -1,4 +1,4 @@
-// Misalignment impact and allowance (spec section 2): worked case 2, every bound checked by
+// Misalignment impact and allowance (docs/math.md section 2): worked case 2, every bound checked by
 // evaluating the impact at the bound (error = limit to 1e-9) and just beyond it (exceeds).
 #include <gtest/gtest.h>
 
@@ -133,7 +133,7 @@ TEST(Impact, MagnitudeFormIsTheWorstOverTiltDirections) {
   for (const Case& c : random_cases()) {
     const Allowable a = allowable_misalignment(c.maneuver, c.limit);
     const Impact at_bound = evaluate_impact_of_magnitudes(a.any_direction_rad, c.maneuver);
-    for (int i = 0; i < 3; ++i) EXPECT_NEAR(at_bound.error(i), c.limit(i), 1e-9 * c.limit(i));
+    for (int i = 0; i < 3; ++i) EXPECT_NEAR(std::fabs(at_bound.error(i)), c.limit(i), 1e-9 * c.limit(i));
     // Brute force over the tilt direction with the exact matrix form.
     const Eigen::Vector3d psi(deg_to_rad(0.7), deg_to_rad(2.0), deg_to_rad(5.0));
     const Impact worst = evaluate_impact_of_magnitudes(psi, c.maneuver);
@@ -149,8 +149,76 @@ TEST(Impact, MagnitudeFormIsTheWorstOverTiltDirections) {
         M(i, k) = std::sin(psi(i)) * std::sin(alpha);
         brute = std::max(brute, std::fabs(evaluate_impact(M, c.maneuver).error(i)));
       }
-      EXPECT_LE(brute, worst.error(i) * (1 + 1e-12));
-      EXPECT_GT(brute, worst.error(i) * (1 - 1e-5));  // 0.1 deg steps
+      EXPECT_LE(brute, std::fabs(worst.error(i)) * (1 + 1e-12));
+      EXPECT_GT(brute, std::fabs(worst.error(i)) * (1 - 1e-5));  // 0.1 deg steps
+    }
+  }
+}
+
+// Unit sensitive axis of gyro i at angle psi from e_i, tilted toward direction alpha in the
+// plane of the other two axes: row i of M (the other rows stay the identity).
+Eigen::Matrix3d tilted_row(int i, double psi, double alpha) {
+  Eigen::Matrix3d M = Eigen::Matrix3d::Identity();
+  M.row(i).setZero();
+  M(i, i) = std::cos(psi);
+  M(i, (i + 1) % 3) = std::sin(psi) * std::cos(alpha);
+  M(i, (i + 2) % 3) = std::sin(psi) * std::sin(alpha);
+  return M;
+}
+
+TEST(Impact, MagnitudeFormOfAMotionAlongTheAxisReadsTheCosineOfE5) {
+  // (E5): a gyro whose axis is tilted by Psi from the motion reads w cos Psi, never more.
+  // The issue's case: 1 deg on x, 100 deg/s about x reads 99.985 deg/s, not 100.015.
+  Maneuver issue;
+  issue.omega_global_rad_s = Eigen::Vector3d(100.0, 0.0, 0.0) * units::kRadPerDeg;
+  const Impact r0 = evaluate_impact_of_magnitudes(Eigen::Vector3d(deg_to_rad(1.0), 0, 0), issue);
+  EXPECT_NEAR(rad_to_deg(r0.reported(0)), 100.0 * std::cos(deg_to_rad(1.0)), 1e-12);
+  EXPECT_NEAR(rad_to_deg(r0.reported(0)), 99.985, 0.0005);
+  EXPECT_LT(r0.error(0), 0.0);
+  for (int axis = 0; axis < 3; ++axis) {
+    for (double psi_deg : {0.01, 0.5, 1.0, 7.0, 30.0, 89.0}) {
+      for (double w_dps : {100.0, -250.0, 3.0}) {
+        Maneuver m;
+        m.kind = axis == 1 ? ManeuverKind::kAngle : ManeuverKind::kRate;  // (E11-E13) reads the same
+        Eigen::Vector3d v = Eigen::Vector3d::Zero();
+        v(axis) = w_dps * units::kRadPerDeg;
+        (m.kind == ManeuverKind::kAngle ? m.theta_global_rad : m.omega_global_rad_s) = v;
+        Eigen::Vector3d psi = Eigen::Vector3d::Constant(deg_to_rad(2.0));
+        psi(axis) = deg_to_rad(psi_deg);
+        const Impact r = evaluate_impact_of_magnitudes(psi, m);
+        const double closed = v(axis) * std::cos(psi(axis));  // E5, independent of the tilt direction
+        EXPECT_NEAR(r.reported(axis), closed, 1e-15 * std::fabs(v(axis))) << axis << " " << psi_deg;
+        // closed - v cancels digits: its own rounding is about eps |v|.
+        EXPECT_NEAR(r.on_axis_error(axis), closed - v(axis), 1e-15 * std::fabs(v(axis)));
+        EXPECT_EQ(r.cross_axis_total(axis), 0.0);
+        EXPECT_LT(std::fabs(r.reported(axis)), std::fabs(v(axis)));
+        // Every tilt direction reads the same: the exact matrix form agrees.
+        for (double alpha : {0.0, 1.0, 2.5, 4.0}) {
+          EXPECT_NEAR(evaluate_impact(tilted_row(axis, psi(axis), alpha), m).reported(axis), closed,
+                      1e-14 * std::fabs(v(axis)));
+        }
+      }
+    }
+  }
+}
+
+TEST(Impact, MagnitudeFormReportsAReadingThatATiltDirectionAttains) {
+  // With motion on every axis, the signed reading must be one a real tilted axis produces:
+  // some direction alpha gives the same reported value with the matrix form (E8-E10).
+  for (const Case& c : random_cases()) {
+    const Eigen::Vector3d psi(deg_to_rad(0.7), deg_to_rad(2.0), deg_to_rad(5.0));
+    const Impact worst = evaluate_impact_of_magnitudes(psi, c.maneuver);
+    for (int i = 0; i < 3; ++i) {
+      const Eigen::Vector3d& v = c.maneuver.motion();
+      const int j = (i + 1) % 3, k = (i + 2) % 3;
+      const double sign = v(i) > 0.0 ? -1.0 : 1.0;  // the cross-axis part pushes with the cosine loss
+      const double alpha = std::atan2(sign * v(k), sign * v(j));
+      const Impact exact = evaluate_impact(tilted_row(i, psi(i), alpha), c.maneuver);
+      EXPECT_NEAR(worst.reported(i), exact.reported(i), 1e-14 * v.norm());
+      EXPECT_NEAR(worst.error(i), worst.reported(i) - v(i), 1e-15 * v.norm());
+      EXPECT_NEAR(worst.on_axis_error(i), v(i) * (std::cos(psi(i)) - 1.0), 1e-12 * std::fabs(v(i)));
+      // The two parts have the same sign, so their magnitudes add.
+      EXPECT_GE(worst.on_axis_error(i) * worst.cross_axis_total(i), 0.0);
     }
   }
 }

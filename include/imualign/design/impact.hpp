@@ -1,5 +1,5 @@
 #pragma once
-// Effect of a misalignment on what each gyro reports over a maneuver (spec section 2).
+// Effect of a misalignment on what each gyro reports over a maneuver (docs/math.md section 2).
 //
 // A maneuver is either a constant angular rate omega_global (E8-E10) or a rotation about a
 // fixed axis, given as the rotation vector theta_global = angle * unit axis (E11-E13). The
@@ -41,8 +41,10 @@ Impact evaluate_impact(const Eigen::Matrix3d& M, const Maneuver& maneuver);
 // When only each gyro's misalignment angle Psi_i is known (a budget), not its direction:
 // the largest error over all tilt directions, |m_i| (1 - cos Psi_i) + sin Psi_i |m_perp_i|
 // (E8-E10 with the unit axis at angle Psi_i from e_i), with m_perp_i the motion about the
-// other two axes. `error`, on_axis_error and cross_axis_total hold magnitudes (the two parts
-// add up in the worst direction); cross_axis_error stays zero.
+// other two axes. `reported` is what a gyro tilted in that worst direction reads: the
+// on-axis part m_i (cos Psi_i - 1) always shrinks it (E5), and the cross-axis part pushes
+// the same way, so |error_i| = |on_axis_error_i| + |cross_axis_total_i| and every field
+// keeps its sign as for a matrix (error = reported - motion); cross_axis_error stays zero.
 Impact evaluate_impact_of_magnitudes(const Eigen::Vector3d& misalignment_rad, const Maneuver& maneuver);
 
 // Each gyro's misalignment from an `imualign budget` JSON result: figure is "worst_case",
