@@ -1,4 +1,4 @@
-// Speed of the Monte Carlo mount budget (issue 4): 1e6 draws of spec worked case 1.
+// Speed of the Monte Carlo mount budget (issue 4): 1e6 draws of docs/math.md worked case 1.
 // Usage: bench_budget [draws]   (default 1000000). Prints the time and the percentiles.
 #include <chrono>
 #include <cstdio>

@@ -1,5 +1,5 @@
 // imualign allowable: the largest misalignment a maneuver tolerates within per-axis error limits
-// (spec section 2).
+// (docs/math.md section 2).
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -96,7 +96,7 @@ Subcommand add_allowable(CLI::App& root) {
       "on-axis term Psi_i alone, the largest tilt of each gyro in its worst direction, and the common bound when\n"
       "all terms act at once with worst-case signs. Exact (no small-angle shortcut); 'no limit' when a term\n"
       "cannot reach the limit at any angle.\n"
-      "Example (spec worked case 2: phi_yz <= 1.91 deg, Psi_z <= 14.8 deg):\n"
+      "Example (docs/math.md worked case 2: phi_yz <= 1.91 deg, Psi_z <= 14.8 deg):\n"
       "  imualign allowable --angle-deg 0,0,30 --error-limit-deg 1");
   flags->maneuver.add(app);
   app->add_option("--error-limit-deg", flags->limit_deg, "Error limit per axis for an angle maneuver, deg (x,y,z or one value)");

@@ -1,4 +1,4 @@
-// imualign budget: predicted installed misalignment from mount tolerances (spec section 1).
+// imualign budget: predicted installed misalignment from mount tolerances (docs/math.md section 1).
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -137,7 +137,7 @@ Subcommand add_budget(CLI::App& root) {
       "JSON or TOML file (--input, keys named like the flags: package_width_mm = 44), or both (flags win).\n"
       "Outputs: the article's Psi_X, Psi_Y, Psi_Z (E2-E4), Psi_SYS and Psi_T (E1); each gyro's worst case,\n"
       "RSS and Monte Carlo percentiles; --json adds histograms. See docs/design.md.\n"
-      "Example (spec worked case 1, Psi_Z = 0.837 deg, Psi_T = 1.30 deg):\n"
+      "Example (docs/math.md worked case 1, Psi_Z = 0.837 deg, Psi_T = 1.30 deg):\n"
       "  imualign budget --package-width-mm 44 --package-length-mm 47 --shelf-width-mm 6 \\\n"
       "      --shelf-height-tolerance-mm 0.2 --hole-diameter-mm 2.85 --screw-diameter-mm 2 \\\n"
       "      --hole-spacing-x-mm 39.6 --hole-spacing-y-mm 42.6 --imu-axis-to-frame-deg 1");

@@ -1,4 +1,4 @@
-// imualign impact: the error a misalignment causes on every axis over a maneuver (spec section 2).
+// imualign impact: the error a misalignment causes on every axis over a maneuver (docs/math.md section 2).
 #include <Eigen/Dense>
 #include <cstdio>
 #include <memory>
@@ -104,7 +104,7 @@ Subcommand add_impact(CLI::App& root) {
       "the article's direction-cosine angles phi_ij, the M of a truth or calibration JSON, or per-gyro angles\n"
       "(--misalignment-deg, or a budget file), for which the worst tilt direction is taken.\n"
       "The error is (M * motion) - motion (E8-E13); for angles, about a fixed axis only.\n"
-      "Example (spec worked case 2 at the cross-axis bound: y error 1 deg):\n"
+      "Example (docs/math.md worked case 2 at the cross-axis bound: y error 1 deg):\n"
       "  imualign impact --angle-deg 0,0,30 --phi-deg 0,0,0,1.91,0,0");
   app->add_option("--sensitivity-matrix", flags->matrix, "M as 9 numbers, row by row");
   app->add_option("--phi-deg", flags->phi_deg, "Direction-cosine angles phi_xy,phi_xz,phi_yx,phi_yz,phi_zx,phi_zy, deg (E16)");

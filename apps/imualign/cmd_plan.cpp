@@ -1,4 +1,4 @@
-// imualign plan: what a rate-table calibration needs to reach an alignment target (spec section 3).
+// imualign plan: what a rate-table calibration needs to reach an alignment target (docs/math.md section 3).
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -156,7 +156,7 @@ Subcommand add_plan(CLI::App& root) {
       "Units: rates deg/s, angles deg, ARW deg/sqrt(h), bias instability deg/h, RRW deg/h/sqrt(h), time s.\n"
       "The Allan CSV needs a column tau_s and a deviation column named with its unit: *_deg_h, *_deg_s, *_dps\n"
       "or *_rad_s (e.g. oadev_deg_h); several columns: pick with --allan-column (the largest is used).\n"
-      "Example (spec worked case 3: 62.8 deg/h at 100 deg/s for 0.1 deg with a 10x margin):\n"
+      "Example (docs/math.md worked case 3: 62.8 deg/h at 100 deg/s for 0.1 deg with a 10x margin):\n"
       "  imualign plan --table-rate-dps 100 --target-deg 0.1 --noise-margin 10 --arw-deg-rthr 0.3 \\\n"
       "      --bias-instability-deg-h 6.25 --verify 200");
   app->add_option("--table-rate-dps", flags->table_rate_dps, "Table rate w_TR, deg/s")->capture_default_str();

@@ -1,6 +1,6 @@
 """Noise analysis through Python: the same numbers as `imualign allan --json` on the same file
 (1e-12 relative), the NIST NBS14 reference deviations (../shared/data, 7 digits), closed forms
-(white-noise fit with known N, chi-squared, the averaging-time worked case of the spec), the
+(white-noise fit with known N, chi-squared, the averaging-time worked case of docs/math.md, E50), the
 no-copy numpy views, and library errors as ValueError."""
 import json
 import math

@@ -53,10 +53,10 @@ Eigen::Vector3d mean_of(const std::vector<Eigen::Vector3d>& v) {
   return s / static_cast<double>(v.size());
 }
 
-// Accelerometer part of spec 5.1 from the six static means (columns x, y, z of U_p, U_n).
+// Accelerometer part of docs/math.md E59 from the six static means (columns x, y, z of U_p, U_n).
 void ferraris_accel(const Eigen::Matrix3d& U_p, const Eigen::Matrix3d& U_n, double g, Eigen::Matrix3d& K_a,
                     Eigen::Matrix3d& R_a, Eigen::Vector3d& b_a) {
-  b_a = ((U_p + U_n) / 2.0).diagonal();                                 // spec 5.1 (Ferraris eq. 19-20)
+  b_a = ((U_p + U_n) / 2.0).diagonal();                                 // docs/math.md E59 (Ferraris eq. 19-20)
   const Eigen::Matrix3d U_d = U_p - U_n;                                // Ferraris eq. 21
   const Eigen::Vector3d k_sq = (U_d * U_d.transpose()).diagonal() / (4.0 * g * g);  // eq. 23
   K_a = k_sq.cwiseSqrt().asDiagonal();
@@ -96,7 +96,7 @@ FerrarisResult ferraris_from_stats(const FerrarisStats& x, const FerrarisCounts&
     V_n.col(j) = x.segment<3>(27 + 3 * j);
   }
   ferraris_accel(U_p, U_n, o.gravity, out.K_a, out.R_a, out.b_a);
-  // Gyro bias: all samples of the six holds pooled (spec 5.1) = count-weighted mean of the holds.
+  // Gyro bias: all samples of the six holds pooled (docs/math.md E60) = count-weighted mean of the holds.
   double total = 0.0;
   for (int j = 0; j < 3; ++j) {
     const double np = n.hold[static_cast<std::size_t>(2 * j)], nn = n.hold[static_cast<std::size_t>(2 * j + 1)];
@@ -336,7 +336,7 @@ AccelCalibration six_position(const std::vector<StaticInterval>& poses, const Ac
       U_n.col(j) = means[static_cast<std::size_t>(2 * j + 1)];
     }
     ferraris_accel(U_p, U_n, o.gravity_m_s2, K_a, R_a, b);
-    const Eigen::Matrix3d M = K_a * R_a;  // a = K_a R_a f + b_a (spec 5.1 inverted)
+    const Eigen::Matrix3d M = K_a * R_a;  // a = K_a R_a f + b_a (docs/math.md E59 inverted)
     Eigen::Matrix<double, 12, 1> v;
     for (int i = 0; i < 9; ++i) v(i) = M(i / 3, i % 3);
     v.tail<3>() = b;
@@ -369,7 +369,7 @@ AccelCalibration six_position(const std::vector<StaticInterval>& poses, const Ac
   const Eigen::Matrix3d A = r.M_a.inverse();
   r.K = A.diagonal();  // imu_tk form f = T K (a - b) with unit diagonal of T (general T here)
   r.T = A * r.K.cwiseInverse().asDiagonal();
-  r.notes.push_back("six-position closed form (Ferraris; spec 5.1): exact fit, no redundancy to check it against");
+  r.notes.push_back("six-position closed form (Ferraris; docs/math.md E59-E60): exact fit, no redundancy to check it against");
   update_accel_residuals(r, used, o.gravity_m_s2);
   return r;
 }

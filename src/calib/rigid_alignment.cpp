@@ -102,7 +102,7 @@ Eigen::Matrix3d orthonormal_two_axis(const Eigen::Vector3d& cy, const Eigen::Vec
   Eigen::Matrix3d M;
   M.col(1) = cy;
   M.col(2) = cz;
-  M.col(0) = cy.cross(cz);  // spec section 3: column 1 = column 2 x column 3 for a rotation matrix
+  M.col(0) = cy.cross(cz);  // docs/math.md E35-E38: column 1 = column 2 x column 3 for a rotation matrix
   return M;
 }
 

@@ -31,7 +31,7 @@ SegmentNoiseFit fit_segment_noise(const std::vector<Eigen::Vector3d>& rate, cons
     for (std::size_t a = 0; a < sizes.size(); ++a) {
       const std::size_t m = sizes[a];
       if (3 * m > s.count) continue;
-      // Overlapping Allan variance: (ybar_{j+m} - ybar_j)^2 over all j (spec section 4).
+      // Overlapping Allan variance: (ybar_{j+m} - ybar_j)^2 over all j (docs/math.md E51).
       for (std::size_t j = 0; j + 2 * m <= s.count; ++j) {
         const Eigen::Vector3d d = (cum[j + 2 * m] - 2.0 * cum[j + m] + cum[j]) / static_cast<double>(m);
         sum_sq[a] += d.cwiseAbs2();
@@ -94,7 +94,7 @@ SegmentNoiseFit noise_fit_from_terms(double Q, double N, double B, double K) {
   SegmentNoiseFit fit;
   fit.q.setConstant(3.0 * Q * Q);
   fit.w.setConstant(N * N);
-  fit.f.setConstant(2.0 * std::log(2.0) / std::numbers::pi * B * B);  // spec section 4 model
+  fit.f.setConstant(2.0 * std::log(2.0) / std::numbers::pi * B * B);  // docs/math.md E54 model
   fit.r.setConstant(K * K / 3.0);
   return fit;
 }

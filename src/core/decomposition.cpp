@@ -102,7 +102,7 @@ Eigen::Matrix3d compose_from_direction_angles(const Eigen::Vector3d& scale, cons
       off += U(i, j) * U(i, j);
     }
     if (!(off <= 1.0)) throw GeometryError("direction-cosine angles of row " + std::to_string(i) + " exceed a unit vector");
-    U(i, i) = std::sqrt(1.0 - off);  // cos^2 Psi + sin^2 phi + sin^2 phi = 1 (spec section 2)
+    U(i, i) = std::sqrt(1.0 - off);  // cos^2 Psi + sin^2 phi + sin^2 phi = 1 (docs/math.md E8-E10)
   }
   return scale.asDiagonal() * U;
 }

@@ -111,7 +111,7 @@ ToleranceDistribution parse_distribution(const std::string& name) {
 ArticleFigures article_figures(const MountGeometry& g) {
   validate(g);
   ArticleFigures a;
-  a.rotation_radius_m = std::hypot(g.hole_spacing_x_m, g.hole_spacing_y_m) / 2.0;  // spec section 1, below (E4)
+  a.rotation_radius_m = std::hypot(g.hole_spacing_x_m, g.hole_spacing_y_m) / 2.0;  // docs/math.md section 1, below (E4)
   const Eigen::Vector3d delta = mount_rotation_vector(g, g.shelf_height_tolerance_m, g.shelf_height_tolerance_m,
                                                       g.hole_diameter_m - g.screw_diameter_m, a.rotation_radius_m);
   a.psi_x_rad = delta.y();  // (E2)

@@ -104,7 +104,7 @@ AllanCurve read_allan_curve_csv(const std::string& path, const std::vector<std::
 }
 
 calib::SegmentNoiseFit GyroNoise::terms_fit() const {
-  return calib::noise_fit_from_terms(0.0, arw_rad_rts, bias_instability_rad_s, rrw_rad_s_rts);  // spec section 4
+  return calib::noise_fit_from_terms(0.0, arw_rad_rts, bias_instability_rad_s, rrw_rad_s_rts);  // docs/math.md E54
 }
 
 double GyroNoise::allan_deviation_rad_s(double tau_s) const {
@@ -127,7 +127,7 @@ double required_noise_rad_s(double table_rate_rad_s, double alignment_target_rad
       !(alignment_target_rad / noise_margin < units::kPi / 2.0)) {
     throw std::invalid_argument("plan: table rate, alignment target and noise margin must be positive");
   }
-  return table_rate_rad_s * std::tan(alignment_target_rad / noise_margin);  // spec section 3, worked case 3
+  return table_rate_rad_s * std::tan(alignment_target_rad / noise_margin);  // docs/math.md E50, worked case 3
 }
 
 double averaging_time_s(const GyroNoise& noise, double target_rad_s) {

@@ -17,7 +17,7 @@ namespace {
 constexpr int kTerms = 5;
 const double kFlicker = 2.0 * std::numbers::ln2 / std::numbers::pi;  // B^2 coefficient, IEEE 952
 
-// Basis of the model in the squared terms c = (Q^2, N^2, B^2, K^2, R^2) (spec section 4).
+// Basis of the model in the squared terms c = (Q^2, N^2, B^2, K^2, R^2) (docs/math.md E54).
 std::array<double, kTerms> basis(double tau) {
   return {3.0 / (tau * tau), 1.0 / tau, kFlicker, tau / 3.0, tau * tau / 2.0};
 }

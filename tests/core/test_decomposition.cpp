@@ -1,4 +1,4 @@
-// Decomposition round trips and closed-form cases (spec section 3, E16-E18, E32-E34).
+// Decomposition round trips and closed-form cases (docs/math.md E16-E18, E32-E34).
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
@@ -31,7 +31,7 @@ TEST(Decomposition, IdentityIsAligned) {
 
 TEST(Decomposition, RigidRotationAboutZ) {
   // A rigid rotation of the triad by g about z: u_x = (cos g, sin g, 0), so M12 = sin g and
-  // M21 = -sin g (spec E35-E38 note); both x and y tilt by g, z not at all.
+  // M21 = -sin g (docs/math.md E35-E38); both x and y tilt by g, z not at all.
   const double g = units::deg_to_rad(2.0);
   Eigen::Matrix3d M;
   M << std::cos(g), std::sin(g), 0, -std::sin(g), std::cos(g), 0, 0, 0, 1;

@@ -1,4 +1,4 @@
-// Mount tolerance budget (spec section 1): worked case 1, the rotation-vector model against
+// Mount tolerance budget (docs/math.md section 1): worked case 1, the rotation-vector model against
 // closed forms, Monte Carlo reproducibility and stability, bad input.
 #include <gtest/gtest.h>
 
@@ -19,7 +19,7 @@ namespace {
 using units::deg_to_rad;
 using units::rad_to_deg;
 
-// Worked case 1 (spec section 1): ADIS16485-class module, 2 mm screws in 2.85 mm holes,
+// Worked case 1 (docs/math.md section 1): ADIS16485-class module, 2 mm screws in 2.85 mm holes,
 // 6 mm x 6 mm shelves, 0.2 mm height tolerance, W = 44 mm, holes 39.6 mm x 42.6 mm,
 // axis-to-frame 1 deg. L = 47 mm (the module's length; the case does not use it).
 MountGeometry worked_case_1() {

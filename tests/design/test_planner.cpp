@@ -1,4 +1,4 @@
-// Calibration planner (spec section 3, noise requirement): worked case 3, averaging time
+// Calibration planner (docs/math.md section 3, noise requirement): worked case 3, averaging time
 // against closed forms, schedule and test time, prediction against the closed form of the
 // opposite-pairs estimate, and prediction against 200 simulated calibrations.
 #include <gtest/gtest.h>
@@ -20,7 +20,7 @@ using units::deg_to_rad;
 
 GyroNoise adis16485_arw_only() {
   GyroNoise n;
-  n.arw_rad_rts = units::deg_rthr_to_rad_rts(0.3);  // ADIS16485-class ARW, spec worked case 3
+  n.arw_rad_rts = units::deg_rthr_to_rad_rts(0.3);  // ADIS16485-class ARW, docs/math.md worked case 3
   return n;
 }
 

@@ -1,5 +1,5 @@
 // Noise terms recovered from simulated gyros with known N, B, K (issue 3 item 3), the fit on
-// closed-form curves, the slope read-outs, and the averaging time of spec worked case 3.
+// closed-form curves, the slope read-outs, and the averaging time of docs/math.md worked case 3.
 #include <gtest/gtest.h>
 
 #include <chrono>

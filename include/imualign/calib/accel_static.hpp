@@ -1,7 +1,7 @@
 #pragma once
-// Accelerometer calibration from static poses, gravity as the reference (spec section 5):
+// Accelerometer calibration from static poses, gravity as the reference (docs/math.md section 5):
 //
-//  - Ferraris six-position closed form with the three-rotation gyro part (spec 5.1;
+//  - Ferraris six-position closed form with the three-rotation gyro part (docs/math.md E59-E60;
 //    Ferraris et al., Sensors and Materials 7(5), 1995), in imucal's exact conventions so
 //    that it reproduces imucal's numbers: inputs in any consistent raw unit, gravity
 //    9.81 and rotation angle -360 deg by default.
@@ -52,13 +52,13 @@ struct FerrarisOptions {
 // statistics, the 6 static means of accelerometer and gyro (U_p, U_n, V_p, V_n; b_g is
 // their count-weighted mean, which is the pooled mean) and the 3 rotations' accelerometer
 // and gyro sums (W_j = (S_g,j - K_ga A_a (S_a,j - N_j b_a) - N_j b_g) / fs, A_a = R_a^-1 K_a^-1,
-// which is the per-sample correction of spec 5.1 summed). Their covariance: a static mean's
+// which is the per-sample correction of docs/math.md E59-E60 summed). Their covariance: a static mean's
 // 6x6 accelerometer-gyro sample covariance / n_j; a rotation sum's N_j times the pooled
 // within-hold 6x6 sample covariance (the noise while turning is taken from the rests). The
 // result's covariance is J S J^T with J by central differences. Not included: bias drift
 // between the holds and the rotations, the rotation angle's own error, Earth rate.
 struct FerrarisResult {
-  // imucal's fields (spec 5.1), raw units per calibrated unit.
+  // imucal's fields (docs/math.md E59-E60), raw units per calibrated unit.
   Eigen::Matrix3d K_a = Eigen::Matrix3d::Identity(), R_a = Eigen::Matrix3d::Identity();
   Eigen::Vector3d b_a = Eigen::Vector3d::Zero();
   Eigen::Matrix3d K_g = Eigen::Matrix3d::Identity(), R_g = Eigen::Matrix3d::Identity();

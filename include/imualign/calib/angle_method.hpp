@@ -1,5 +1,5 @@
 #pragma once
-// Angle method (spec section 3, E31; E11-E13): integrate the gyro over rotations about
+// Angle method (docs/math.md E31; E11-E13): integrate the gyro over rotations about
 // fixed axes (single-axis table, gimbal, turntable, a hand turn against a stop) and
 // compare with reference angles from an encoder or a known turn count:
 //     Theta_G,k = M Theta_w,k + b T_k        (k = 1..K; Theta_w,k = angle_k * axis_k)

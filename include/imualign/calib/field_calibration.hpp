@@ -1,7 +1,7 @@
 #pragma once
 // Field calibration with no equipment (Tedaldi, Pretto and Menegatti, "A robust and easy
 // to implement method for IMU calibration without external equipments", ICRA 2014;
-// spec section 5). The user rests the IMU in many orientations and turns it by hand
+// docs/math.md section 5). The user rests the IMU in many orientations and turns it by hand
 // between them. Then:
 //  1. static intervals are detected (static_detection.hpp); the threshold multiplier is
 //     searched over imu_tk's range 2..10 and the one whose poses fit the gravity norm best

@@ -1,5 +1,5 @@
 #pragma once
-// Rate-table calibration of a gyro triad, spec section 3:
+// Rate-table calibration of a gyro triad, docs/math.md section 3:
 //   kSingleAxis    (E19-E27) one segment about each global axis: column j of M = G / w_TR;
 //                  the bias comes from a zero-rate segment when the schedule has one
 //                  (otherwise it is taken as 0 and said so in the notes).

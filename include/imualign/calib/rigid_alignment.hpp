@@ -1,6 +1,6 @@
 #pragma once
 // Rigid alignment of a factory-calibrated (orthonormal, unit-scale) triad mounted with an
-// unknown rotation (spec section 3, E35-E38): G_k = R_sensor_ref w_k + noise for K >= 2
+// unknown rotation (docs/math.md E35-E38): G_k = R_sensor_ref w_k + noise for K >= 2
 // non-parallel rotation vectors w_k (rates, or angles from the angle method). R is the
 // solution of Wahba's problem, min sum_k |G_k - R w_k|^2 / sigma_k^2, by SVD of
 // B = sum_k G_k w_k^T / sigma_k^2 with det fixed to +1 (Markley 1988; Kabsch 1976):

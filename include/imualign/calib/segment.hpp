@@ -1,6 +1,6 @@
 #pragma once
 // A segment: the samples of one constant-rate window of a rate-table log, reduced to
-// what the calibration uses (spec section 3): the mean measured output and the reference
+// what the calibration uses (docs/math.md section 3): the mean measured output and the reference
 // rate vector over the window, and the noise of that mean.
 #include <Eigen/Core>
 #include <cstddef>

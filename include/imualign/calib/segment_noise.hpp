@@ -1,6 +1,6 @@
 #pragma once
 // Noise of a segment mean, from the log itself. Within every segment the overlapping Allan
-// variance (spec section 4) is computed at cluster sizes 1, 2, 4, ... up to a quarter of the
+// variance (docs/math.md section 4) is computed at cluster sizes 1, 2, 4, ... up to a quarter of the
 // segment; the segments are pooled per channel, and the model
 //   sigma^2(tau) = q / tau^2 + w / tau + f + r * tau        (q, w, f, r >= 0)
 // (quantisation, white rate noise, bias-instability floor, rate random walk) is fitted to
@@ -32,7 +32,7 @@ struct SegmentNoiseFit {
 SegmentNoiseFit fit_segment_noise(const std::vector<Eigen::Vector3d>& rate_rad_s, const std::vector<Segment>& segments,
                                   double sample_interval_s);
 
-// The same model from known noise terms (IEEE 952, spec section 4): quantisation Q (rad),
+// The same model from known noise terms (IEEE 952, docs/math.md section 4): quantisation Q (rad),
 // angle random walk N (rad/sqrt(s)), bias instability B (rad/s), rate random walk
 // K (rad/s/sqrt(s)): q = 3 Q^2, w = N^2, f = (2 ln 2 / pi) B^2, r = K^2 / 3; equal on all axes.
 SegmentNoiseFit noise_fit_from_terms(double quantization_rad, double arw_rad_rts, double bias_instability_rad_s,

@@ -1,6 +1,6 @@
 #pragma once
 // Exact (not small-angle) decomposition of a sensitivity matrix M into the terms
-// datasheets state, spec section 3 (E16-E18, E32-E34):
+// datasheets state, docs/math.md (E16-E18, E32-E34):
 //
 //   M = diag(scale) * U,        U: unit-norm rows u_i = sensitive axis i in the global frame
 //   U = L * R_ortho_global,     L: lower triangular, unit rows, positive diagonal

@@ -1,5 +1,5 @@
 #pragma once
-// Gyro triad model, spec section 3 (E14, E15):
+// Gyro triad model, docs/math.md (E14, E15):
 //   measured G = M * omega_global + b        (M: sensitivity, b: bias, both in SI)
 //   corrected omega_global = A * (G - b),    A = M^-1 (the alignment / correction matrix)
 #include <Eigen/Core>

@@ -9,7 +9,7 @@ inline constexpr double kPi = std::numbers::pi;
 inline constexpr double kRadPerDeg = kPi / 180.0;
 inline constexpr double kDegPerRad = 180.0 / kPi;
 inline constexpr double kSecondsPerHour = 3600.0;
-// WGS-84 Earth rotation rate (15.041 deg/h), spec section 3.
+// WGS-84 Earth rotation rate (15.041 deg/h), docs/math.md E45.
 inline constexpr double kEarthRate_rad_s = 7.2921150e-5;
 
 constexpr double deg_to_rad(double deg) { return deg * kRadPerDeg; }

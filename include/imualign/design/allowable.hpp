@@ -1,5 +1,5 @@
 #pragma once
-// Largest misalignment a maneuver tolerates (spec section 2): given a maneuver and a limit
+// Largest misalignment a maneuver tolerates (docs/math.md section 2): given a maneuver and a limit
 // on the error of each axis, the largest value of each misalignment term that keeps every
 // axis within its limit, solved exactly from (E8-E13) with each gyro axis a unit vector.
 //

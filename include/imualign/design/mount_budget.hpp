@@ -1,9 +1,9 @@
 #pragma once
 // Mount tolerance budget: how misaligned a gyro triad will be once bolted into the system,
-// before hardware exists (spec section 1).
+// before hardware exists (docs/math.md section 1).
 //
 // The article's per-axis figures (E2-E4) and their combination with the datasheet
-// (E1), and the spec's small rotation-vector model of the mount: each tolerance, with its
+// (E1), and the rotation-vector model (docs/math.md E39) of the mount: each tolerance, with its
 // sign, gives one component of the rotation vector delta of the package in the global frame:
 //   delta_y = atan(dH_width / (W - W1))   the x axis tilts when the shelves differ across W (E2)
 //   delta_x = atan(dH_length / (L - L1))  the y axis tilts when they differ along L (E3)

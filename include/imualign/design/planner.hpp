@@ -1,11 +1,11 @@
 #pragma once
-// Calibration planner (spec section 3, noise requirement; section 4, Allan variance):
+// Calibration planner (docs/math.md section 3, noise requirement; section 4, Allan variance):
 // what it takes to measure the misalignment well enough on a rate table.
 //
 //  1. Required rms noise of each averaged gyro reading: sigma_req = w_TR * tan(target / margin)
 //     (worked case 3: 100 deg/s, 0.1 deg, 10x -> 0.01745 deg/s = 62.8 deg/h).
 //  2. Averaging time: the shortest tau at which the Allan deviation is at or below sigma_req,
-//     from noise terms (sigma^2 = N^2/tau + (2 ln 2/pi) B^2 + K^2 tau/3, spec section 4) or from
+//     from noise terms (sigma^2 = N^2/tau + (2 ln 2/pi) B^2 + K^2 tau/3, docs/math.md section 4) or from
 //     a tabulated curve (log-log interpolation between its points).
 //  3. Prediction: the schedule (dwell, repetitions, opposite-rate pairs) is turned into
 //     calib::Segments with the commanded rate vectors, mean readings M_nominal * omega and

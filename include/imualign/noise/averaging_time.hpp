@@ -1,6 +1,6 @@
 #pragma once
 // How long to average for a given rms level: the shortest tau at which the deviation is at
-// or below the target (spec section 4 and worked case 3: ARW 0.3 deg/sqrt(h) gives 56.9 deg/h
+// or below the target (docs/math.md section 4 and worked case 3: ARW 0.3 deg/sqrt(h) gives 56.9 deg/h
 // at tau = 0.1 s, below a 62.8 deg/h target).
 #include <optional>
 

@@ -1,7 +1,7 @@
 #pragma once
 // The deviations of the Allan family that the noise module computes, and the two kinds of
 // input data. Formulas: NIST SP1065 (Riley 2008) section 5.2, referenced per estimator in
-// src/noise/deviation.cpp; spec section 4.
+// src/noise/deviation.cpp; docs/math.md section 4.
 #include <string>
 #include <string_view>
 
@@ -9,7 +9,7 @@ namespace imualign::noise {
 
 enum class Estimator {
   kAdev,    // Allan deviation, non-overlapping (SP1065 eq. 7)
-  kOadev,   // overlapping Allan deviation (SP1065 eq. 11; spec section 4) - the default
+  kOadev,   // overlapping Allan deviation (SP1065 eq. 11; docs/math.md section 4) - the default
   kMdev,    // modified Allan deviation (SP1065 eq. 14)
   kHdev,    // Hadamard deviation, non-overlapping (SP1065 eq. 18)
   kOhdev,   // overlapping Hadamard deviation (SP1065 eq. 20)

@@ -1,5 +1,5 @@
 #pragma once
-// IEEE Std 952 noise terms from an Allan deviation curve (spec section 4):
+// IEEE Std 952 noise terms from an Allan deviation curve (docs/math.md section 4):
 //
 //   sigma^2(tau) = 3 Q^2 / tau^2 + N^2 / tau + (2 ln 2 / pi) B^2 + K^2 tau / 3 + R^2 tau^2 / 2
 //

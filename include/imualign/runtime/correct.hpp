@@ -1,7 +1,7 @@
 #pragma once
 // Firmware-side correction of a gyro (or any 3-axis sensor) triad, header-only:
 //
-//   corrected = A * (raw - bias)        (spec E15; A = M^-1 from `imualign calibrate`)
+//   corrected = A * (raw - bias)        (docs/math.md E15; A = M^-1 from `imualign calibrate`)
 //
 // C++17, no heap, no exceptions, no RTTI, no Eigen, no <cmath>: it builds with
 // -fno-exceptions -fno-rtti for a microcontroller. Templated on the scalar (float or

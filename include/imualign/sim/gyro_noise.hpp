@@ -1,5 +1,5 @@
 #pragma once
-// Gyro noise processes (IEEE Std 952 terms, spec section 4), seeded and reproducible:
+// Gyro noise processes (IEEE Std 952 terms, docs/math.md section 4), seeded and reproducible:
 //  - white rate noise (angle random walk N): per-sample sigma = N * sqrt(fs)
 //  - bias instability B: flicker (1/f) rate noise with two-sided PSD B^2 / (2 pi f), made
 //    as a sum of first-order Gauss-Markov processes with corner frequencies spaced three

@@ -1,7 +1,7 @@
 #pragma once
 // Simulated IMU (accelerometer and gyro) on a hand-held or gimbal sequence: static poses
 // joined by single-axis rotations, for the calibrations without a rate table (issue 5,
-// spec section 5). Frames: nav = local level, z up (an accelerometer at rest reads
+// docs/math.md section 5). Frames: nav = local level, z up (an accelerometer at rest reads
 // f_nav = (0, 0, +g)); body = the platform; the sensor outputs are
 //   accel  a = M_a f_body + b_a + noise,     f_body = R_nav_body^T f_nav
 //   gyro   G = M_g omega_body + b_g + noise, dR_nav_body/dt = R_nav_body [omega_body x]

@@ -17,7 +17,7 @@ struct ScheduleStep {
   std::string label;                                       // e.g. "+x 100 dps"; for messages
 };
 
-// Where the table stands, for Earth rate (spec section 3). The platform attitude at t = 0
+// Where the table stands, for Earth rate (docs/math.md E45). The platform attitude at t = 0
 // is R_enu_global_initial (global axes expressed in East-North-Up); it then follows the
 // table's motion. With enabled = false the Earth rate is left out.
 struct EarthRateModel {

@@ -3,7 +3,7 @@
 //   omega_global(t) = rate(t) * (R_actual_commanded * axis) + R_enu_global(t)^T * omega_ie_enu
 // with the platform attitude R_enu_global(t) integrated exactly (the axis is fixed within
 // each phase and the rate linear, so each piece is one exact rotation). Earth rate in ENU
-// is Omega_e * (0, cos lat, sin lat) (spec section 3). The same code gives the simulator
+// is Omega_e * (0, cos lat, sin lat) (docs/math.md E45). The same code gives the simulator
 // its truth and the calibration its reference rates (with R_actual_commanded = I).
 #include <Eigen/Core>
 #include <cstddef>
