@@ -11,8 +11,23 @@ target_link_libraries(imualign_python PRIVATE imualign::imualign imualign_warnin
 target_include_directories(imualign_python PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 
 if(IMUALIGN_BUILD_TESTS)
-  add_test(NAME python.pytest
-    COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests)
-  set_tests_properties(python.pytest PROPERTIES LABELS python TIMEOUT 300
-    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;IMUALIGN_CLI=$<TARGET_FILE:imualign_cli>;IMUALIGN_SOURCE_DIR=${PROJECT_SOURCE_DIR};MPLBACKEND=Agg")
+  # One CTest test per pytest test function (python.<file>.<function>), so a skip shows in
+  # CTest's summary as "Not Run (skipped)" with pytest's reason (-rs) in the test output.
+  # The functions are found at configure time (top-level `def test_...` in tests/test_*.py).
+  file(GLOB py_test_files CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_*.py)
+  foreach(py IN LISTS py_test_files)
+    get_filename_component(stem ${py} NAME_WE)
+    file(STRINGS ${py} defs REGEX "^def test_[A-Za-z0-9_]+")
+    if(NOT defs)
+      message(FATAL_ERROR "${py}: no top-level test function found")
+    endif()
+    foreach(d IN LISTS defs)
+      string(REGEX REPLACE "^def (test_[A-Za-z0-9_]+).*" "\\1" fn "${d}")
+      add_test(NAME python.${stem}.${fn}
+        COMMAND ${Python_EXECUTABLE} -m pytest -q -rs -p no:cacheprovider ${py}::${fn})
+      set_tests_properties(python.${stem}.${fn} PROPERTIES LABELS python TIMEOUT 300
+        SKIP_REGULAR_EXPRESSION "(^|\n)[0-9]+ skipped in "
+        ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;IMUALIGN_CLI=$<TARGET_FILE:imualign_cli>;IMUALIGN_SOURCE_DIR=${PROJECT_SOURCE_DIR};MPLBACKEND=Agg")
+    endforeach()
+  endforeach()
 endif()

@@ -11,6 +11,7 @@ from conftest import SIX, run_cli
 
 
 @pytest.mark.parametrize("method", ["least-squares", "opposite-pairs", "single-axis"])
+# CONSISTENCY TEST (compares the code with itself, not a correctness test): bindings vs CLI: the same library code through two front ends.
 def test_calibrate_matches_cli(session_files, method):
     log = ia.read_gyro_log(str(session_files / "s.csv"))
     schedule = ia.read_schedule_file(SIX)
@@ -44,6 +45,7 @@ def test_simulate_then_calibrate_recovers_truth():
     assert np.max(np.abs(err)) < 1e-3
 
 
+# CONSISTENCY TEST (compares the code with itself, not a correctness test): bindings vs CLI: the same library code through two front ends.
 def test_budget_matches_cli(tmp_path):
     src = run_cli("budget", "--input", "examples/design/worked_case_1.toml", "--out", tmp_path / "b.json",
                   cwd=__import__("conftest").SOURCE)

@@ -15,6 +15,7 @@ def model():
     return ia.TriadModel(M, np.radians([0.2, -0.2, 0.2]))
 
 
+# CONSISTENCY TEST (compares the code with itself, not a correctness test): bindings vs library: the vectorised apply against the one-sample correction.
 def test_apply_matches_single_sample_correction():
     c = ia.make_correction(model())
     rng = np.random.default_rng(1)
@@ -27,6 +28,7 @@ def test_apply_matches_single_sample_correction():
     assert np.allclose(c.A @ model().M, np.eye(3), atol=1e-14)
 
 
+# CONSISTENCY TEST (compares the code with itself, not a correctness test): bindings vs CLI apply.
 def test_apply_matches_cli_apply(session_files, tmp_path):
     cal = ia.read_calibration_file(str(session_files / "cal.json"))
     c = ia.make_correction(cal.model)
@@ -43,6 +45,7 @@ def test_apply_matches_cli_apply(session_files, tmp_path):
     assert rows == len(ours)
 
 
+# CONSISTENCY TEST (compares the code with itself, not a correctness test): a round trip (closed-form values are in tests/core/test_decomposition_closed_form.cpp).
 def test_decompose_compose_round_trip():
     d = ia.decompose(model().M)
     M = ia.compose(d.scale, d.axis_to_axis_rad, d.R_ortho_global)
@@ -63,6 +66,7 @@ def test_errors_are_value_errors_with_the_library_message(tmp_path):
         ia.parse_method("magic")
 
 
+# CONSISTENCY TEST (compares the code with itself, not a correctness test): a write-then-read round trip.
 def test_calibration_file_v2_round_trip(session_files, tmp_path):
     cal = ia.read_calibration_file(str(session_files / "cal.json"))
     assert cal.version == 2 and cal.accel is None

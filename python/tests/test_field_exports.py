@@ -83,6 +83,7 @@ def test_c_header_holds_float_A_and_bias():
                                   np.degrees(m.b_rad_s).astype(np.float32))
 
 
+# CONSISTENCY TEST (compares the code with itself, not a correctness test): an export-then-read round trip.
 def test_openvins_intrinsics_round_trip():
     Mg = ia.compose(np.array([1.001, 0.999, 1.0]), np.full(3, 1e-3), rot([0.01, -0.01, 0.02]))
     Ma = ia.compose(np.array([1.0, 1.002, 0.998]), np.full(3, -1e-3), rot([-0.01, 0.005, 0.0]))

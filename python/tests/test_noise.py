@@ -52,6 +52,7 @@ CASES = [  # (estimator, --taus, extra CLI flags, AllanOptions keywords, data ty
 
 
 @pytest.mark.parametrize("estimator,taus,flags,kw,kind", CASES, ids=[c[0] for c in CASES])
+# CONSISTENCY TEST (compares the code with itself, not a correctness test): bindings vs CLI (the estimators themselves are pinned by Stable32/NBS14 tables).
 def test_matches_cli_json(record, estimator, taus, flags, kw, kind):
     d, rate, angle, fs = record
     path = d / f"{kind}.csv"
@@ -117,6 +118,7 @@ def test_matches_cli_json(record, estimator, taus, flags, kw, kind):
                           [want["tau_s"], want["grid_tau_s"], want["dev_at_grid_rad_s"]])
 
 
+# CONSISTENCY TEST (compares the code with itself, not a correctness test): bindings vs CLI.
 def test_kalibr_yaml_matches_cli(record):
     d, rate, _, fs = record
     path = d / "rate.csv"

@@ -12,6 +12,7 @@
 #include <numbers>
 #include <random>
 
+#include "coverage.hpp"
 #include "imu_sim.hpp"
 #include "imualign/calib/accel_static.hpp"
 #include "imualign/core/errors.hpp"
@@ -340,22 +341,29 @@ TEST(Ferraris, GyroAndAccelUncertaintyMatchesTheSpread100Seeds) {
     EXPECT_LT((f.K_ga - t.K_ga).cwiseAbs().maxCoeff(), 1e-12);
     EXPECT_LT((f.b_g - t.b_g).cwiseAbs().maxCoeff(), 1e-12);
   }
-  test::ZSquared gyro, accel;
+  // Coverage per parameter block (tests/coverage.hpp): each block's mean z^2 on its own,
+  // with its entry count; a sigma <= 0 or NaN fails. 100 seeds: the 1-sigma of a mean z^2
+  // over n entries is sqrt(2 / n) (0.08 for 300, 0.05 for 900) for independent entries.
+  test::ZBlock k_g("K_g"), r_g("R_g"), k_ga("K_ga"), b_g("b_g"), k_a("K_a"), r_a("R_a"), b_a("b_a");
   for (std::uint64_t seed = 1; seed <= 100; ++seed) {
     const auto f = calib::ferraris_calibration(ferraris_session(t, 0.02, 0.005, seed), o);
-    gyro.add(f.K_g.diagonal(), K_g.diagonal(), f.sigma_k_g);
-    gyro.add(f.R_g, K_g.inverse() * t.M_g, f.sigma_R_g);
-    gyro.add(f.K_ga, t.K_ga, f.sigma_K_ga);
-    gyro.add(f.b_g, t.b_g, f.sigma_b_g);
-    accel.add(f.K_a.diagonal(), K_a.diagonal(), f.sigma_k_a);
-    accel.add(f.R_a, K_a.inverse() * t.M_a, f.sigma_R_a);
-    accel.add(f.b_a, t.b_a, f.sigma_b_a);
+    k_g.add(f.K_g.diagonal(), K_g.diagonal(), f.sigma_k_g);
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j)
+        if (i != j) r_g.add(f.R_g(i, j), (K_g.inverse() * t.M_g)(i, j), f.sigma_R_g(i, j));  // off-diagonal: the diagonal is 1 - O(angle^2)
+    k_ga.add(f.K_ga, t.K_ga, f.sigma_K_ga);
+    b_g.add(f.b_g, t.b_g, f.sigma_b_g);
+    k_a.add(f.K_a.diagonal(), K_a.diagonal(), f.sigma_k_a);
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j)
+        if (i != j) r_a.add(f.R_a(i, j), (K_a.inverse() * t.M_a)(i, j), f.sigma_R_a(i, j));
+    b_a.add(f.b_a, t.b_a, f.sigma_b_a);
   }
-  // 100 seeds x 24 gyro entries (K_g, R_g, K_ga, b_g) and 15 accelerometer entries.
-  std::printf("Ferraris mean z^2: gyro %.3f (n %d), accelerometer %.3f (n %d)\n", gyro.mean(), gyro.n, accel.mean(), accel.n);
-  EXPECT_EQ(gyro.n, 2400);
-  EXPECT_GT(gyro.mean(), 0.7);
-  EXPECT_LT(gyro.mean(), 1.4);
-  EXPECT_GT(accel.mean(), 0.7);
-  EXPECT_LT(accel.mean(), 1.4);
+  test::expect_coverage(k_g, 300, 0.65, 1.45);
+  test::expect_coverage(r_g, 600, 0.7, 1.4);
+  test::expect_coverage(k_ga, 900, 0.75, 1.3);
+  test::expect_coverage(b_g, 300, 0.65, 1.45);
+  test::expect_coverage(k_a, 300, 0.65, 1.45);
+  test::expect_coverage(r_a, 600, 0.7, 1.4);
+  test::expect_coverage(b_a, 300, 0.65, 1.45);
 }

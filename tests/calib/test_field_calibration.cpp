@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "coverage.hpp"
 #include "imu_sim.hpp"
 #include "imualign/calib/field_calibration.hpp"
 #include "imualign/core/errors.hpp"
@@ -18,7 +19,8 @@ using namespace imualign;
 using ::testing::HasSubstr;
 
 TEST(FieldCalibration, RecoversSimulatedTruthWithinReportedSigma100Seeds) {
-  test::ZSquared za, zg, zb;
+  // Coverage per parameter block with the entry count (tests/coverage.hpp).
+  test::ZBlock za("M_a"), zab("b_a"), zg("M_g"), zb("b_g");
   int suspect_accel = 0, suspect_gyro = 0;
   double chi2_gyro = 0.0, dof_gyro = 0.0;
   for (std::uint64_t seed = 1; seed <= 100; ++seed) {
@@ -28,8 +30,9 @@ TEST(FieldCalibration, RecoversSimulatedTruthWithinReportedSigma100Seeds) {
     fo.accel.gravity_m_s2 = o.gravity_m_s2;
     const auto r = calib::field_calibrate(sim.log, fo);
     ASSERT_EQ(r.statics.intervals.size(), 20u) << "seed " << seed;
-    za.add(r.accel.M_a, o.M_accel, r.accel.sigma_M);
-    za.add(r.accel.b_a_m_s2, o.b_accel_m_s2, r.accel.sigma_b_m_s2);
+    for (int i = 0; i < 3; ++i)  // M_a is upper triangular by convention: the zeros below have no sigma
+      for (int j = i; j < 3; ++j) za.add(r.accel.M_a(i, j), o.M_accel(i, j), r.accel.sigma_M(i, j));
+    zab.add(r.accel.b_a_m_s2, o.b_accel_m_s2, r.accel.sigma_b_m_s2);
     zg.add(r.gyro.model.M, o.gyro.M, r.gyro.sigma_M);
     zb.add(r.gyro.model.b_rad_s, o.gyro.b_rad_s, r.gyro.sigma_b_rad_s);
     ASSERT_TRUE(r.accel.check.tested && r.gyro.check.tested);
@@ -44,13 +47,10 @@ TEST(FieldCalibration, RecoversSimulatedTruthWithinReportedSigma100Seeds) {
   EXPECT_NEAR(chi2_gyro / dof_gyro, 1.0, 0.15);
   EXPECT_LE(suspect_accel, 2);  // 0.1 false alarms expected for each
   EXPECT_LE(suspect_gyro, 2);
-  std::printf("field calibration, 100 seeds: mean z^2 accel %.3f (n %d), gyro M %.3f (n %d), gyro bias %.3f\n", za.mean(), za.n, zg.mean(), zg.n, zb.mean());
-  EXPECT_GT(za.mean(), 0.6);
-  EXPECT_LT(za.mean(), 1.5);
-  EXPECT_GT(zg.mean(), 0.6);
-  EXPECT_LT(zg.mean(), 1.5);
-  EXPECT_GT(zb.mean(), 0.6);
-  EXPECT_LT(zb.mean(), 1.5);
+  test::expect_coverage(za, 600, 0.6, 1.5);
+  test::expect_coverage(zab, 300, 0.6, 1.5);
+  test::expect_coverage(zg, 900, 0.6, 1.5);
+  test::expect_coverage(zb, 300, 0.6, 1.5);
 }
 
 TEST(FieldCalibration, NoWorseThanImuTkOnTheT265Log) {
@@ -86,6 +86,53 @@ TEST(FieldCalibration, NoWorseThanImuTkOnTheT265Log) {
   EXPECT_LE(r.metrics.rms_norm_error_m_s2, tk.rms_norm_error_m_s2);
   EXPECT_LE(r.metrics.rms_direction_error_rad, tk.rms_direction_error_rad);
   EXPECT_LT(r.metrics.rms_norm_error_m_s2, 0.1 * raw.rms_norm_error_m_s2);
+}
+
+// imu_tk's own parameters T, K, b (README.txt of ../shared/data/imu_tk_t265) against ours,
+// at imu_tk's threshold multiplier 2 (imu_tk extracted 41 intervals there, t265.log; our
+// detector finds 45 at the same multiplier, so the interval sets are close, not identical).
+// Ours: a = M_a f + b_a with M_a = (T_a K_a)^-1, G = M_g omega + b_g with M_g = (T_g K_g)^-1.
+// Stated tolerances, from the measured differences (printed):
+//  - scale (diagonal of M): accelerometer within 1.5e-3, gyro within 2.5e-3;
+//  - accelerometer bias within 5e-3 m/s^2; gyro bias within 5e-4 rad/s (imu_tk takes it as
+//    the mean of the first 50 s at rest; ours is fitted over all static rows);
+//  - misalignment (off-diagonal): the two DISAGREE by up to 0.035 (2 deg): accelerometer
+//    T_a(0,2) 0.057 (imu_tk) vs 0.023 (ours). Ours fits the gravity norm no worse and the
+//    gravity directions far better (NoWorseThanImuTkOnTheT265Log: 1.7 deg rms for imu_tk's
+//    result), so the bound here is 0.04 and the disagreement is recorded in docs/trust.md.
+TEST(FieldCalibration, ParametersAgreeWithImuTkOnItsIntervals) {
+  const std::string dir = std::string(IMUALIGN_SHARED_DATA) + "/imu_tk_t265";
+  if (!std::filesystem::exists(dir + "/t265_acc.mat")) GTEST_SKIP() << "shared data absent: " << dir;
+  io::ImuLogReadOptions ro;
+  ro.rebuild_time = true;
+  const io::ImuLog log = io::read_imu_tk_pair(dir + "/t265_acc.mat", dir + "/t265_gyr.mat", ro);
+  calib::FieldCalibrationOptions o;
+  o.accel.gravity_m_s2 = 9.8016;
+  o.statics.threshold_multiplier = 2.0;  // imu_tk's choice on this log
+  const auto r = calib::field_calibrate(log, o);
+  EXPECT_GE(r.statics.intervals.size(), 41u);
+  EXPECT_LE(r.statics.intervals.size(), 47u);
+  Eigen::Matrix3d Ta, Tg;
+  Ta << 1, 0.0194692, -0.0574956, 0, 1, -0.00366816, 0, 0, 1;
+  Tg << 1, 0.0141865, -0.0365638, -0.0195891, 1, -0.00691532, 0.0386539, 0.0134009, 1;
+  const Eigen::Vector3d Ka(1.00773, 1.01848, 1.01499), Kg(1.00051, 0.999542, 0.99792);
+  const Eigen::Vector3d Ba(-0.19119, 0.57394, -0.231325), Bg(0.00335198, -0.00136361, -0.00353717);
+  const Eigen::Matrix3d Ma_tk = (Ta * Ka.asDiagonal()).inverse(), Mg_tk = (Tg * Kg.asDiagonal()).inverse();
+  const Eigen::Matrix3d dMa = r.accel.M_a - Ma_tk, dMg = r.gyro.model.M - Mg_tk;
+  const Eigen::Vector3d dba = r.accel.b_a_m_s2 - Ba, dbg = r.gyro.model.b_rad_s - Bg;
+  Eigen::Matrix3d offa = dMa, offg = dMg;
+  offa.diagonal().setZero();
+  offg.diagonal().setZero();
+  std::printf("vs imu_tk on %zu intervals: scale |d| accel %.2e gyro %.2e; misalignment |d| accel %.2e gyro %.2e; "
+              "bias |d| accel %.2e m/s^2 gyro %.2e rad/s\n",
+              r.statics.intervals.size(), dMa.diagonal().cwiseAbs().maxCoeff(), dMg.diagonal().cwiseAbs().maxCoeff(),
+              offa.cwiseAbs().maxCoeff(), offg.cwiseAbs().maxCoeff(), dba.cwiseAbs().maxCoeff(), dbg.cwiseAbs().maxCoeff());
+  EXPECT_LT(dMa.diagonal().cwiseAbs().maxCoeff(), 1.5e-3);
+  EXPECT_LT(dMg.diagonal().cwiseAbs().maxCoeff(), 2.5e-3);
+  EXPECT_LT(dba.cwiseAbs().maxCoeff(), 5e-3);
+  EXPECT_LT(dbg.cwiseAbs().maxCoeff(), 5e-4);
+  EXPECT_LT(offa.cwiseAbs().maxCoeff(), 0.04);
+  EXPECT_LT(offg.cwiseAbs().maxCoeff(), 0.04);
 }
 
 TEST(FieldCalibration, AShockDuringAMoveIsFlaggedSuspect) {

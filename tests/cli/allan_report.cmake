@@ -9,7 +9,9 @@ function(allan_report_test tag allan_args html_has html_lacks)
     COMMAND ${CMAKE_COMMAND} "-DEXE=$<TARGET_FILE:imualign_cli>" -DWORKDIR=${CLI_WORK} -DLOG=allan_static.csv
       -DTAG=allan_report_${tag} "-DALLAN_ARGS=${a}" "-DHTML_HAS=${h}" "-DHTML_LACKS=${l}"
       -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/scripts/allan_then_report.cmake)
-  set_tests_properties(cli.allan_report.${tag} PROPERTIES LABELS cli DEPENDS cli.allan.make_static_log)
+  set_tests_properties(cli.allan_report.${tag} PROPERTIES LABELS cli DEPENDS cli.allan.make_static_log
+    FIXTURES_REQUIRED cli.allan.make_static_log)
+  set_property(GLOBAL APPEND PROPERTY IMUALIGN_CLI_FIXTURES cli.allan.make_static_log)
 endfunction()
 
 set(allan_plot "id=\"allan-plot\";Allan deviation, deg/h;averaging time tau, s;class=\"allan-points\"")

@@ -16,7 +16,8 @@ endforeach()
 imualign_cli_test(NAME calibrate.auto DEPENDS simulate.default
   ARGS calibrate --log sim_default.csv --schedule ${six} --segments auto
   STDOUT "found automatically.*6 steps matched")
-imualign_cli_test(NAME calibrate.bad_method ARGS calibrate --log x --schedule y --method magic EXIT 2)
+imualign_cli_test(NAME calibrate.bad_method ARGS calibrate --log ${data}/nan.csv.ok --schedule ${six} --method magic EXIT 2
+  STDERR_HAS "--method: magic not in {least-squares,opposite-pairs,single-axis,angle,rigid}")
 
 # Bad input: message with file and line, exit code 1, no calibration file written.
 imualign_cli_test(NAME calibrate.missing_column

@@ -1,10 +1,10 @@
 # Issue 5 commands: field-calibrate, calibrate-accel, segment. Tests on ../shared/data are
-# only registered when it is present.
+# always registered; without the data they are reported as skipped (REQUIRES).
 imualign_cli_test(NAME field.help ARGS field-calibrate --help STDOUT "hand-held.*--rebuild-time.*Example")
 imualign_cli_test(NAME field.no_input ARGS field-calibrate EXIT 1 STDERR "give --log, or --imu-tk-acc with --imu-tk-gyro")
 set(t265 ${IMUALIGN_SHARED_DATA}/imu_tk_t265)
-if(EXISTS ${t265}/t265_acc.mat)
   imualign_cli_test(NAME field.t265_vs_imu_tk
+    REQUIRES ${t265}/t265_acc.mat ${t265}/t265_gyr.mat
     ARGS field-calibrate --imu-tk-acc ${t265}/t265_acc.mat --imu-tk-gyro ${t265}/t265_gyr.mat --rebuild-time
          --gravity-m-s2 9.8016 --compare-imu-tk-acc ${t265}/t265_test_imu_acc.calib
          --compare-imu-tk-gyro ${t265}/t265_test_imu_gyro.calib --out field_t265.json
@@ -15,20 +15,21 @@ if(EXISTS ${t265}/t265_acc.mat)
   # The T265's pose means scatter 0.006 m/s^2 and its moves 0.15 deg beyond white noise
   # (docs/trust.md): accepted as model error, the same log passes the residual checks.
   imualign_cli_test(NAME field.t265_model_error_accepted
+    REQUIRES ${t265}/t265_acc.mat ${t265}/t265_gyr.mat
     ARGS field-calibrate --imu-tk-acc ${t265}/t265_acc.mat --imu-tk-gyro ${t265}/t265_gyr.mat --rebuild-time
          --gravity-m-s2 9.8016 --accel-model-error-m-s2 0.006 --gyro-model-error-deg 0.15
     STDOUT "accelerometer: chi2 [0-9.]+ for 36 degrees of freedom, p = [0-9.e-]+: the residuals are consistent with the noise of the pose means and a model error of 0\\.006 m/s\\^2\n  gyro: chi2 [0-9.]+ for 79 degrees of freedom.*consistent.*model error of 0\\.15 deg")
   imualign_cli_test(NAME field.t265_coarse_time_refused
+    REQUIRES ${t265}/t265_acc.mat ${t265}/t265_gyr.mat
     ARGS field-calibrate --imu-tk-acc ${t265}/t265_acc.mat --imu-tk-gyro ${t265}/t265_gyr.mat --out field_bad.json
     EXIT 1 STDERR "t265_acc.mat.*:3:1: column 't_s': time must increase strictly.*repeated time stamp.*--rebuild-time"
     MUST_NOT_EXIST field_bad.json)
   imualign_cli_test(NAME segment.t265
+    REQUIRES ${t265}/t265_acc.mat ${t265}/t265_gyr.mat
     ARGS segment --imu-tk-acc ${t265}/t265_acc.mat --imu-tk-gyro ${t265}/t265_gyr.mat --rebuild-time
     STDOUT "index,kind,label,t_begin_s.*\n2,static,")
-endif()
 set(imucal ${IMUALIGN_SHARED_DATA}/imucal)
-if(EXISTS ${imucal}/annotated_session.csv)
   imualign_cli_test(NAME accel.imucal_ferraris
+    REQUIRES ${imucal}/annotated_session.csv
     ARGS calibrate-accel --imucal ${imucal}/annotated_session.csv --sample-rate-hz 204.8 --gravity-m-s2 9.81
     STDOUT "K_a\n +208\\.5456726376261.*b_g +1\\.96068620443173.*residual check: not tested: the Ferraris closed form")
-endif()

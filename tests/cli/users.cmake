@@ -16,6 +16,7 @@ imualign_cli_test(NAME export.c_header_rad_s ARGS export --calibration ${rt_cal}
   STDOUT "imualign_gyro_bias_rad_s\\[3\\] = \\{0\\.0035")
 imualign_cli_test(NAME export.openvins ARGS export --calibration ${rt_cal} --format openvins --update-rate-hz 500
   --gyro-noise-density 8.7e-5 STDOUT "%YAML:1.0.*gyroscope_noise_density: 8.7000000000000001e-05.*update_rate: 500.0.*model: \"kalibr\".*Tw:.*R_IMUtoGYRO:.*Ta:.*R_IMUtoACC:.*Tg:")
-imualign_cli_test(NAME export.bad_format ARGS export --calibration ${rt_cal} --format matlab EXIT 2)
+imualign_cli_test(NAME export.bad_format ARGS export --calibration ${rt_cal} --format matlab EXIT 2
+  STDERR_HAS "--format: matlab not in {c-header,openvins}")
 imualign_cli_test(NAME export.bad_name ARGS export --calibration ${rt_cal} --format c-header --name 9x --out bad.h
   EXIT 1 STDERR "not a C identifier" MUST_NOT_EXIST bad.h)

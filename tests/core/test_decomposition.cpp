@@ -58,6 +58,7 @@ TEST(Decomposition, NonOrthogonalityClosedForm) {
   EXPECT_NEAR(d.axis_to_frame_rad(1), delta, 1e-14);
 }
 
+// CONSISTENCY TEST (compares the code with itself, not a correctness test): decompose/compose round trip (closed forms: test_decomposition_closed_form.cpp).
 TEST(Decomposition, RoundTripRandom) {
   std::mt19937_64 rng(42);
   std::uniform_real_distribution<double> u(-1.0, 1.0);

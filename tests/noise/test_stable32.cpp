@@ -94,8 +94,10 @@ void expect_rows(const Dataset& d, const std::vector<Table>& tables, double dev_
 void expect_bounds(const Dataset& d, const std::vector<Table>& tables, int& rows_total, int& alpha_equal) {
   for (const auto& t : tables) {
     const auto rows = noise_test::read_stable32(t.file);
+    int checked = 0;  // a table without bounds must not pass silently (issue 18)
     for (const auto& r : rows) {
       if (r.lo <= 0 || r.hi <= 0) continue;
+      ++checked;
       const double edf = equivalent_dof(t.e, {r.alpha, r.m, d.phase.size});
       const Interval ci = confidence_interval(1.0, edf, 0.683);
       EXPECT_NEAR(ci.lo / (r.lo / r.dev), 1.0, 1e-3) << t.file << " m=" << r.m << " alpha=" << r.alpha << " edf=" << edf;
@@ -109,6 +111,7 @@ void expect_bounds(const Dataset& d, const std::vector<Table>& tables, int& rows
                     std::string(id.method).c_str());
       }
     }
+    EXPECT_GT(checked, 0) << t.file << ": no row with bounds";
   }
 }
 
@@ -166,6 +169,7 @@ TEST(Stable32, Confidence_bounds_and_noise_type_on_octave_rows) {
   expect_bounds(phase_dat(), kPhaseOctave, total, equal);
   expect_bounds(ocxo(), kOcxoOctave, total, equal);
   std::printf("noise type equal to Stable32 on %d of %d octave rows\n", equal, total);
+  EXPECT_EQ(total, 147);  // the rows with bounds in the 14 octave tables (56 PHASE.DAT + 91 OCXO)
   EXPECT_GE(equal, 0.95 * total);
 }
 

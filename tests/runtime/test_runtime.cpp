@@ -41,6 +41,7 @@ void expect_close(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double tol
 
 }  // namespace
 
+// CONSISTENCY TEST (compares the code with itself, not a correctness test): firmware header vs library.
 TEST(Runtime, FloatAndDoubleMatchTheLibraryOnRandomRates) {
   const TriadModel m = model();
   const Correction c = make_correction(m);
@@ -75,6 +76,7 @@ TEST(Runtime, FloatAndDoubleMatchTheLibraryOnRandomRates) {
   }
 }
 
+// CONSISTENCY TEST (compares the code with itself, not a correctness test): firmware vs imualign apply.
 TEST(Runtime, MatchesApplyOnALog) {
   const TriadModel m = model();
   const Correction c = make_correction(m);
@@ -113,6 +115,7 @@ TEST(Runtime, MatchesApplyOnALog) {
   EXPECT_EQ(k, raw.size());
 }
 
+// CONSISTENCY TEST (compares the code with itself, not a correctness test): generated C header vs library.
 TEST(Runtime, GeneratedHeaderHoldsTheCalibrationAndCorrectsLikeTheLibrary) {
   const io::CalibrationFile cal = io::read_calibration_file(IMUALIGN_SOURCE_DIR "/tests/runtime/data/cal_v1.json");
   ASSERT_EQ(cal.version, 1);
