@@ -167,7 +167,7 @@ void bind_core(py::module_& m) {
         return io::calibration_c_header(model, o);
       },
       py::arg("model"), py::arg("name") = "imualign_gyro", py::arg("unit") = "dps",
-      "C header text: static const float <name>_A[3][3], <name>_bias_<unit>[3] (firmware correction)");
+      "C header text (docs/format_c_header.md): macros <NAME>_GYRO_A, <NAME>_GYRO_BIAS_<UNIT>, <NAME>_IMU_CALIBRATION_D (firmware correction)");
   py::class_<io::ImuIntrinsics>(m, "ImuIntrinsics", "OpenVINS 'kalibr' model intrinsics (Tw, R_IMUtoGYRO, Ta, R_IMUtoACC, Tg)")
       .def(py::init<>())
       .def_readwrite("Tw", &io::ImuIntrinsics::Tw)

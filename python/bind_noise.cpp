@@ -18,7 +18,7 @@
 #include "imualign/noise/deviation.hpp"
 #include "imualign/noise/edf.hpp"
 #include "imualign/noise/estimator.hpp"
-#include "imualign/noise/kalibr.hpp"
+#include "imualign/io/kalibr_imu.hpp"
 #include "imualign/noise/noise_id.hpp"
 #include "imualign/noise/noise_terms.hpp"
 #include "imualign/noise/phase.hpp"
@@ -350,15 +350,15 @@ void bind_terms(py::module_& m) {
         py::arg("target"), py::arg("tau0_s"), py::arg("max_tau_s"),
         "Smallest tau in [tau0_s, max_tau_s] where the model is at or below target; None if never");
 
-  py::class_<KalibrImu>(m, "KalibrImu", "Kalibr imu.yaml contents, SI densities; None fields are left out")
+  py::class_<io::KalibrImu>(m, "KalibrImu", "Kalibr imu.yaml contents, SI densities; None fields are left out")
       .def(py::init<>())
-      .def_readwrite("update_rate_hz", &KalibrImu::update_rate_hz, "Hz")
-      .def_readwrite("gyroscope_noise_density", &KalibrImu::gyroscope_noise_density, "rad/s/sqrt(Hz) = ARW N in rad/sqrt(s)")
-      .def_readwrite("gyroscope_random_walk", &KalibrImu::gyroscope_random_walk, "rad/s^2/sqrt(Hz) = RRW K in rad/s/sqrt(s)")
-      .def_readwrite("accelerometer_noise_density", &KalibrImu::accelerometer_noise_density, "m/s^2/sqrt(Hz) = VRW in m/s/sqrt(s)")
-      .def_readwrite("accelerometer_random_walk", &KalibrImu::accelerometer_random_walk, "m/s^3/sqrt(Hz) = m/s^2/sqrt(s)")
-      .def_readwrite("rostopic", &KalibrImu::rostopic);
-  m.def("kalibr_imu_yaml", &kalibr_imu_yaml, py::arg("imu"), py::arg("comment") = "", "The imu.yaml text");
+      .def_readwrite("update_rate_hz", &io::KalibrImu::update_rate_hz, "Hz")
+      .def_readwrite("gyroscope_noise_density", &io::KalibrImu::gyroscope_noise_density, "rad/s/sqrt(Hz) = ARW N in rad/sqrt(s)")
+      .def_readwrite("gyroscope_random_walk", &io::KalibrImu::gyroscope_random_walk, "rad/s^2/sqrt(Hz) = RRW K in rad/s/sqrt(s)")
+      .def_readwrite("accelerometer_noise_density", &io::KalibrImu::accelerometer_noise_density, "m/s^2/sqrt(Hz) = VRW in m/s/sqrt(s)")
+      .def_readwrite("accelerometer_random_walk", &io::KalibrImu::accelerometer_random_walk, "m/s^3/sqrt(Hz) = m/s^2/sqrt(s)")
+      .def_readwrite("rostopic", &io::KalibrImu::rostopic);
+  m.def("kalibr_imu_yaml", &io::kalibr_imu_yaml, py::arg("imu"), py::arg("comment") = "", "The imu.yaml text");
 
   m.def("allan_channel", &allan_channel, py::arg("label"), py::arg("curve"), py::arg("terms") = std::nullopt,
         "A gyro curve (rad/s) and its fitted terms as an AllanChannel of report_html");

@@ -9,6 +9,8 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libtomlplusplus-dev
   libceres-dev
+  # OpenCV FileStorage: the exports are read by the consumers' own parser in tests (OpenVINS reads with it).
+  libopencv-core-dev python3-yaml
   # Python module, its tests and examples; the report's browser test (headless Chromium,
   # PNG decoded with zlib). Part of the default list: scripts/test.sh runs these tests.
   python3-dev pybind11-dev python3-numpy python3-pytest python3-matplotlib

@@ -15,6 +15,7 @@ add_executable(imualign_cli
   cmd_segment.cpp
   cmd_report.cpp
   cmd_export.cpp
+  calibration_adapter.cpp
   cmd_allan.cpp
 )
 set_target_properties(imualign_cli PROPERTIES OUTPUT_NAME imualign RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

@@ -18,7 +18,7 @@
 #include "imualign/noise/allan.hpp"
 #include "imualign/noise/averaging_time.hpp"
 #include "imualign/noise/channel_csv.hpp"
-#include "imualign/noise/kalibr.hpp"
+#include "imualign/io/kalibr_imu.hpp"
 #include "imualign/noise/noise_terms.hpp"
 
 namespace imualign::cli {
@@ -189,7 +189,7 @@ int run_allan(const AllanFlags& f) {
   j["confidence"] = f.confidence;
   j["units"] = f.si ? "SI" : "display (deg/h, deg/sqrt(h), mg, m/s/sqrt(h))";
   j["channels"] = io::Json::array();
-  noise::KalibrImu kal;
+  io::KalibrImu kal;
   kal.update_rate_hz = csv.sample_rate_hz;
   auto keep_max = [](std::optional<double>& slot, double v) { slot = slot ? std::max(*slot, v) : v; };
   for (std::size_t k = 0; k < results.size(); ++k) {
@@ -278,7 +278,7 @@ int run_allan(const AllanFlags& f) {
       }
     }
     kalibr_file.emplace(f.kalibr);
-    kalibr_file->write(noise::kalibr_imu_yaml(kal, "imualign allan " + f.in + " (largest axis per sensor; docs/noise.md)"));
+    kalibr_file->write(io::kalibr_imu_yaml(kal, "imualign allan " + f.in + " (largest axis per sensor; docs/noise.md)"));
   }
   std::optional<io::AtomicFile> curve_file;
   if (!(f.json && f.out == "-")) {

@@ -72,15 +72,16 @@ def test_angle_method_recovers_M():
     np.testing.assert_allclose(r.model.M, M, atol=1e-12)
 
 
-def test_c_header_holds_float_A_and_bias():
+def test_c_header_holds_A_and_bias():
     m = ia.TriadModel(ia.compose(np.array([1.001, 1, 1]), np.full(3, 1e-3), rot([0.01, 0, 0])), np.radians([0.2, 0, -0.1]))
     h = ia.c_header(m, name="fw_gyro", unit="dps")
-    a = re.search(r"fw_gyro_A\[3\]\[3\] = (.*);", h).group(1)
-    vals = np.array([float(x) for x in re.findall(r"(-?[0-9.e+-]+)f", a)], dtype=np.float32).reshape(3, 3)
-    np.testing.assert_array_equal(vals, np.linalg.inv(m.M).astype(np.float32))
-    bias = re.search(r"fw_gyro_bias_dps\[3\] = (.*);", h).group(1)
-    np.testing.assert_array_equal(np.array([float(x) for x in re.findall(r"(-?[0-9.e+-]+)f", bias)], dtype=np.float32),
-                                  np.degrees(m.b_rad_s).astype(np.float32))
+    num = r"(-?[0-9.]+(?:e[+-]?[0-9]+)?)"
+    a = re.search(r"#define FW_GYRO_GYRO_A (.*)", h).group(1)
+    vals = np.array([float(x) for x in re.findall(num, a)]).reshape(3, 3)
+    np.testing.assert_allclose(vals, np.linalg.inv(m.M), rtol=0, atol=1e-15)
+    bias = re.search(r"#define FW_GYRO_GYRO_BIAS_DPS (.*)", h).group(1)
+    np.testing.assert_allclose(np.array([float(x) for x in re.findall(num, bias)]), np.degrees(m.b_rad_s), rtol=1e-15, atol=0)
+    assert "#define FW_GYRO_HAS_ACCEL 0" in h
 
 
 def test_openvins_intrinsics_round_trip():

@@ -12,4 +12,7 @@ target_sources(imualign PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/segment_table.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/c_header.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/imu_intrinsics.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/kalibr_imu.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/imu_tk.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/imucal.cpp
 )

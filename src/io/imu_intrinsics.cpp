@@ -11,17 +11,13 @@
 #include "imualign/core/errors.hpp"
 #include "imualign/io/atomic_file.hpp"
 #include "imualign/io/csv.hpp"
+#include "imualign/io/kalibr_imu.hpp"
+#include "export_number.hpp"
 
 namespace imualign::io {
 namespace {
 
-std::string num(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  std::string s = buf;
-  if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
-  return s;
-}
+std::string num(double v) { return detail::exact_number(v, "imu_chain_yaml"); }
 
 void write_matrix(std::ostringstream& o, const char* key, const Eigen::Matrix3d& m, const char* comment) {
   o << "  " << key << ":  # " << comment << "\n";
@@ -70,11 +66,10 @@ Eigen::Matrix3d accel_M_from_intrinsics(const ImuIntrinsics& in) { return in.Ta 
 
 std::string imu_chain_yaml(const ImuIntrinsics& in, const ImuChainFields& f, const std::string& comment) {
   std::ostringstream o;
-  o << "%YAML:1.0\n";
-  if (!comment.empty()) {
-    std::istringstream lines(comment);
-    for (std::string l; std::getline(lines, l);) o << "# " << l << "\n";
-  }
+  // "%YAML 1.0" then "---": OpenCV's FileStorage (as OpenVINS reads it) and PyYAML (as Kalibr
+  // reads it) both accept it; OpenCV's own "%YAML:1.0" is refused by PyYAML.
+  o << "%YAML 1.0\n---\n";
+  o << detail::comment_lines(comment, "# ");
   o << "# OpenVINS \"kalibr\" IMU model: w_m = Tw R_IMUtoGYRO w_I + Tg a_I + b_g;  a_m = Ta R_IMUtoACC a_I + b_a\n"
     << "imu0:\n"
     << "  T_i_b:\n";
@@ -83,14 +78,17 @@ std::string imu_chain_yaml(const ImuIntrinsics& in, const ImuChainFields& f, con
     for (int j = 0; j < 4; ++j) o << (j ? ", " : "") << (i == j ? "1.0" : "0.0");
     o << "]\n";
   }
-  if (f.accelerometer_noise_density_m_s2_rthz)
-    o << "  accelerometer_noise_density: " << num(*f.accelerometer_noise_density_m_s2_rthz) << "  # m/s^2/sqrt(Hz)\n";
-  if (f.accelerometer_random_walk_m_s3_rthz)
-    o << "  accelerometer_random_walk: " << num(*f.accelerometer_random_walk_m_s3_rthz) << "  # m/s^3/sqrt(Hz)\n";
-  if (f.gyroscope_noise_density_rad_s_rthz)
-    o << "  gyroscope_noise_density: " << num(*f.gyroscope_noise_density_rad_s_rthz) << "  # rad/s/sqrt(Hz)\n";
-  if (f.gyroscope_random_walk_rad_s2_rthz)
-    o << "  gyroscope_random_walk: " << num(*f.gyroscope_random_walk_rad_s2_rthz) << "  # rad/s^2/sqrt(Hz)\n";
+  KalibrImu noise;
+  noise.gyroscope_noise_density = f.gyroscope_noise_density_rad_s_rthz;
+  noise.gyroscope_random_walk = f.gyroscope_random_walk_rad_s2_rthz;
+  noise.accelerometer_noise_density = f.accelerometer_noise_density_m_s2_rthz;
+  noise.accelerometer_random_walk = f.accelerometer_random_walk_m_s3_rthz;
+  std::string keys;
+  append_kalibr_noise_keys(keys, noise, "  ");
+  o << keys;
+  if (f.rostopic.empty() || f.rostopic.find_first_of("\n\r#:\"'") != std::string::npos) {
+    throw std::invalid_argument("rostopic '" + f.rostopic + "': expected a ROS topic name (no newline, '#', ':' or quotes)");
+  }
   o << "  rostopic: " << f.rostopic << "\n"
     << "  time_offset: 0.0  # s\n";
   if (f.update_rate_hz > 0) o << "  update_rate: " << num(f.update_rate_hz) << "  # Hz\n";
@@ -99,7 +97,7 @@ std::string imu_chain_yaml(const ImuIntrinsics& in, const ImuChainFields& f, con
   write_matrix(o, "R_IMUtoGYRO", in.R_IMUtoGYRO, "rotation from the IMU frame to the gyro frame");
   write_matrix(o, "Ta", in.Ta, "accelerometer scale and non-orthogonality, lower triangular, dimensionless (Da = Ta^-1)");
   write_matrix(o, "R_IMUtoACC", in.R_IMUtoACC, "rotation from the IMU frame to the accelerometer frame (identity in this model)");
-  write_matrix(o, "Tg", in.Tg, "gyro g-sensitivity, rad/s per m/s^2 (not estimated by imualign)");
+  write_matrix(o, "Tg", in.Tg, "gyro g-sensitivity, rad/s per m/s^2 (zero when the calibration has no g-sensitivity)");
   write_matrix(o, "imualign_R_IMU_global", in.R_IMU_global, "imualign: rotation from the platform (global) frame to the IMU frame");
   return o.str();
 }
@@ -206,5 +204,49 @@ ImuChainFile parse_imu_chain_yaml(const std::string& text, const std::string& fi
 }
 
 ImuChainFile read_imu_chain_yaml(const std::string& path) { return parse_imu_chain_yaml(read_file(path), path); }
+
+}  // namespace imualign::io
+
+namespace imualign::io {
+
+ImuIntrinsics intrinsics_from_calibration(const ImuCalibration& cal) {
+  const Eigen::Matrix3d M_gyro = cal.gyro ? cal.gyro->M : Eigen::Matrix3d::Identity();
+  ImuIntrinsics in = intrinsics_from_models(M_gyro, cal.accel ? std::optional<Eigen::Matrix3d>(cal.accel->M) : std::nullopt);
+  // w_m = ... + K_ga f_global with f_global = R_IMU_global^T a_I, so Tg = K_ga R_IMU_global^T.
+  if (cal.gyro_g_sensitivity) in.Tg = cal.gyro_g_sensitivity->K_ga_rad_s_per_m_s2 * in.R_IMU_global.transpose();
+  return in;
+}
+
+std::string openvins_imu_chain_yaml(const ImuCalibration& cal, const KalibrImu& noise, const std::string& comment) {
+  if (!cal.gyro && !cal.accel) throw std::invalid_argument("openvins: the calibration holds neither a gyro nor an accelerometer");
+  const std::pair<const char*, const std::optional<double>*> keys[] = {
+      {"gyroscope_noise_density", &noise.gyroscope_noise_density},
+      {"gyroscope_random_walk", &noise.gyroscope_random_walk},
+      {"accelerometer_noise_density", &noise.accelerometer_noise_density},
+      {"accelerometer_random_walk", &noise.accelerometer_random_walk}};
+  for (const auto& [key, value] : keys) {
+    if (!*value) {
+      throw std::invalid_argument(std::string("openvins: no ") + key +
+                                  " (OpenVINS refuses a file without all four noise keys): give --noise with the "
+                                  "'imualign allan --json' output of a log with gyro and accelerometer channels");
+    }
+    if (!(**value > 0)) {
+      throw std::invalid_argument(std::string("openvins: ") + key + " is " + detail::exact_number(**value, key) +
+                                  " (not resolved by the Allan fit); OpenVINS needs a positive value: record longer");
+    }
+  }
+  ImuChainFields f;
+  f.update_rate_hz = noise.update_rate_hz;
+  f.rostopic = noise.rostopic;
+  f.gyroscope_noise_density_rad_s_rthz = noise.gyroscope_noise_density;
+  f.gyroscope_random_walk_rad_s2_rthz = noise.gyroscope_random_walk;
+  f.accelerometer_noise_density_m_s2_rthz = noise.accelerometer_noise_density;
+  f.accelerometer_random_walk_m_s3_rthz = noise.accelerometer_random_walk;
+  std::string text = comment;
+  if (!cal.gyro) text += "\ngyro: not calibrated in this file, Tw = R_IMUtoGYRO = I";
+  if (!cal.accel) text += "\naccelerometer: not calibrated in this file, Ta = R_IMUtoACC = I";
+  text += "\nbiases are not part of this format (OpenVINS estimates them online)";
+  return imu_chain_yaml(intrinsics_from_calibration(cal), f, text);
+}
 
 }  // namespace imualign::io

@@ -9,5 +9,4 @@ target_sources(imualign PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/noise_terms.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/averaging_time.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/channel_csv.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/kalibr.cpp
 )

@@ -1,4 +1,4 @@
-// Tau grids, channel CSV reading (units, time checks), chi-squared quantiles, Kalibr output.
+// Tau grids, channel CSV reading (units, time checks), chi-squared quantiles (Kalibr output: tests/io/test_exchange_formats.cpp).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -11,7 +11,6 @@
 #include "imualign/core/units.hpp"
 #include "imualign/noise/channel_csv.hpp"
 #include "imualign/noise/edf.hpp"
-#include "imualign/noise/kalibr.hpp"
 #include "imualign/noise/tau_grid.hpp"
 
 using namespace imualign;
@@ -107,17 +106,3 @@ TEST(Edf, White_fm_overlapping_adev_matches_closed_form_limit) {
   EXPECT_THROW(greenhall_edf(-3, 2, 1, 100, true, false), std::invalid_argument);
 }
 
-TEST(Kalibr, Yaml_has_the_four_densities_and_rate) {
-  KalibrImu k;
-  k.update_rate_hz = 200;
-  k.gyroscope_noise_density = units::deg_rthr_to_rad_rts(0.3);
-  k.gyroscope_random_walk = 2.66e-5;
-  k.accelerometer_noise_density = 1.86e-3;
-  k.accelerometer_random_walk = 4.33e-4;
-  const std::string y = kalibr_imu_yaml(k);
-  EXPECT_NE(y.find("update_rate: 200"), std::string::npos);
-  EXPECT_NE(y.find("gyroscope_noise_density: 8.726646e-05"), std::string::npos) << y;
-  EXPECT_NE(y.find("gyroscope_random_walk: 2.660000e-05"), std::string::npos);
-  EXPECT_NE(y.find("accelerometer_noise_density: 1.860000e-03"), std::string::npos);
-  EXPECT_NE(y.find("accelerometer_random_walk: 4.330000e-04"), std::string::npos);
-}

@@ -1,14 +1,19 @@
 // Firmware-side correction (include/imualign/runtime/correct.hpp) against the library:
 // the template (float and double) and the C functions, built with -fno-exceptions
 // -fno-rtti, against Correction::correct and against `apply` (io::correct_log) on a log;
-// and the C header generated from a calibration file at build time.
+// the whole-IMU correction (accelerometer, then gyro with K_ga) against the library's
+// Eigen arithmetic, bit for bit (the consistency test); and the C headers generated from
+// calibration files at build time.
 #include <gtest/gtest.h>
 
+#include <Eigen/Dense>
 #include <cmath>
 #include <random>
 #include <sstream>
 
 #include "imualign/core/decomposition.hpp"
+#include "imualign/core/estimate.hpp"
+#include "imualign/core/imu_correction.hpp"
 #include "imualign/core/units.hpp"
 #include "imualign/io/c_header.hpp"
 #include "imualign/io/calibration_file.hpp"
@@ -21,6 +26,15 @@ extern "C" void firmware_correct_buffer_d(const double A[9], const double bias[3
 extern "C" void firmware_correct_generated(const float raw_dps[3], float out_dps[3]);
 extern "C" const float* firmware_generated_A(void);
 extern "C" const float* firmware_generated_bias_dps(void);
+extern "C" const double* firmware_generated_imu_accel_A(void);
+extern "C" void firmware_correct_generated_imu_d(const double gyro_dps[3], const double accel_m_s2[3], double gyro_out[3],
+                                                 double accel_out[3]);
+extern "C" void firmware_correct_generated_gyro_d(const double gyro_dps[3], const double accel_m_s2[3], double gyro_out[3],
+                                                  double accel_out[3]);
+extern "C" void firmware_correct_imu_template_d(const double gyro_A[9], const double gyro_bias[3], const double accel_A[9],
+                                                const double accel_bias[3], const double K_ga[9], int has_gyro, int has_accel,
+                                                const double gyro[3], const double accel[3], double gyro_out[3],
+                                                double accel_out[3]);
 
 using namespace imualign;
 
@@ -124,11 +138,138 @@ TEST(Runtime, GeneratedHeaderHoldsTheCalibrationAndCorrectsLikeTheLibrary) {
   firmware_correct_generated(raw, out);
   const Eigen::Vector3d want = c.correct(Eigen::Vector3d(raw[0], raw[1], raw[2]) * units::kRadPerDeg) * units::kDegPerRad;
   expect_close(Eigen::Vector3d(out[0], out[1], out[2]), want, 1e-6);
+  // The double header: gyro only, bit for bit with A (w - b) in deg/s; accelerometer passed through.
+  const Eigen::Vector3d b_dps = c.b_rad_s * units::kDegPerRad;
+  const double w[3] = {100.25, -3.5, 0.125}, a[3] = {0.1, -0.2, 9.81};
+  double wo[3], ao[3];
+  firmware_correct_generated_gyro_d(w, a, wo, ao);
+  const Eigen::Vector3d exact = column_order_product(c.A, Eigen::Vector3d(w[0], w[1], w[2]) - b_dps);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_EQ(wo[i], exact(i)) << i;
+    EXPECT_EQ(ao[i], a[i]) << i;
+  }
+}
+
+namespace {
+
+// The library's arithmetic for a whole IMU (include/imualign/core/imu_correction.hpp, what
+// `apply` does), in the unit of the samples: a_c = A_a (a - b_a); w_c = A_g (w - b_g - K_ga a_c).
+void library_correct(const Eigen::Matrix3d& A_g, const Eigen::Vector3d& b_g, const Eigen::Matrix3d& A_a,
+                     const Eigen::Vector3d& b_a, const Eigen::Matrix3d& K, const Eigen::Vector3d& w, const Eigen::Vector3d& a,
+                     Eigen::Vector3d& w_c, Eigen::Vector3d& a_c) {
+  ImuCalibration cal;
+  cal.gyro.emplace();
+  cal.gyro->A = A_g;
+  cal.gyro->bias_si = b_g;
+  cal.accel.emplace();
+  cal.accel->A = A_a;
+  cal.accel->bias_si = b_a;
+  cal.gyro_g_sensitivity.emplace();
+  cal.gyro_g_sensitivity->K_ga_rad_s_per_m_s2 = K;
+  a_c = correct_accel_sample(cal, a);
+  w_c = correct_gyro_sample(cal, w, a_c);
+}
+
+}  // namespace
+
+TEST(Runtime, ConsistencyWithTheLibraryArithmeticBitForBitForGyroAccelerometerAndKga) {
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int trial = 0; trial < 20; ++trial) {
+    const Eigen::Matrix3d M_g = compose(Eigen::Vector3d(1 + 0.01 * u(rng), 1 + 0.01 * u(rng), 1 + 0.01 * u(rng)),
+                                        Eigen::Vector3d(u(rng), u(rng), u(rng)) * 0.002,
+                                        rotation_from_vector(Eigen::Vector3d(u(rng), u(rng), u(rng)) * 0.02));
+    const Eigen::Matrix3d M_a = compose(Eigen::Vector3d(1 + 0.01 * u(rng), 1 + 0.01 * u(rng), 1 + 0.01 * u(rng)),
+                                        Eigen::Vector3d(u(rng), u(rng), u(rng)) * 0.002,
+                                        rotation_from_vector(Eigen::Vector3d(u(rng), u(rng), u(rng)) * 0.02));
+    const Eigen::Matrix3d A_g = M_g.inverse(), A_a = M_a.inverse();
+    const Eigen::Vector3d b_g = Eigen::Vector3d(u(rng), u(rng), u(rng)) * 0.5, b_a = Eigen::Vector3d(u(rng), u(rng), u(rng)) * 0.2;
+    Eigen::Matrix3d K;
+    for (int i = 0; i < 9; ++i) K(i / 3, i % 3) = u(rng) * 0.01;  // deg/s per m/s^2
+    double gA[9], aA[9], Kr[9], gb[3], ab[3];
+    for (int i = 0; i < 9; ++i) {
+      gA[i] = A_g(i / 3, i % 3);
+      aA[i] = A_a(i / 3, i % 3);
+      Kr[i] = K(i / 3, i % 3);
+    }
+    for (int i = 0; i < 3; ++i) {
+      gb[i] = b_g(i);
+      ab[i] = b_a(i);
+    }
+    for (int k = 0; k < 200; ++k) {
+      const Eigen::Vector3d w(300 * u(rng), 300 * u(rng), 300 * u(rng)), a(20 * u(rng), 20 * u(rng), 20 * u(rng));
+      Eigen::Vector3d w_c, a_c;
+      library_correct(A_g, b_g, A_a, b_a, K, w, a, w_c, a_c);
+      double wo[3], ao[3];
+      firmware_correct_imu_template_d(gA, gb, aA, ab, Kr, 1, 1, w.data(), a.data(), wo, ao);
+      for (int i = 0; i < 3; ++i) {
+        ASSERT_EQ(ao[i], a_c(i)) << "trial " << trial << " sample " << k << " axis " << i;
+        ASSERT_EQ(wo[i], w_c(i)) << "trial " << trial << " sample " << k << " axis " << i;
+      }
+      // One sensor only: the other passes through unchanged, and K_ga uses the raw accelerometer.
+      firmware_correct_imu_template_d(gA, gb, aA, ab, Kr, 1, 0, w.data(), a.data(), wo, ao);
+      const Eigen::Vector3d w_raw_a = column_order_product(A_g, w - b_g - column_order_product(K, a));
+      for (int i = 0; i < 3; ++i) {
+        ASSERT_EQ(ao[i], a(i));
+        ASSERT_EQ(wo[i], w_raw_a(i));
+      }
+      firmware_correct_imu_template_d(gA, gb, aA, ab, Kr, 0, 1, w.data(), a.data(), wo, ao);
+      for (int i = 0; i < 3; ++i) {
+        ASSERT_EQ(ao[i], a_c(i));
+        ASSERT_EQ(wo[i], w(i));
+      }
+    }
+  }
+}
+
+TEST(Runtime, EigensOwnProductIsNotColumnOrderOnEveryRowSoTheLibrarySpellsItOut) {
+  // Why core/imu_correction.hpp writes the sums out: on this build Eigen's A * v differs in
+  // the last bit from the column-order sum on some rows. The test only records the fact
+  // (it passes either way); the bit-for-bit tests above rely on the spelled-out form.
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(-10.0, 10.0);
+  int differ = 0;
+  for (int k = 0; k < 3000; ++k) {
+    Eigen::Matrix3d A;
+    for (int i = 0; i < 9; ++i) A(i / 3, i % 3) = u(rng);
+    const Eigen::Vector3d v(u(rng), u(rng), u(rng));
+    const Eigen::Vector3d e = A * v, c = column_order_product(A, v);
+    for (int i = 0; i < 3; ++i) {
+      differ += e(i) != c(i);
+      EXPECT_NEAR(e(i), c(i), 1e-13 * (std::abs(c(i)) + 100.0));
+    }
+  }
+  std::printf("Eigen's A * v differs from the column-order sum in %d of 9000 coefficients\n", differ);
+}
+
+TEST(Runtime, GeneratedTwoSensorHeaderCorrectsBitForBitLikeTheLibrary) {
+  const io::CalibrationFile cal = io::read_calibration_file(IMUALIGN_SOURCE_DIR "/tests/runtime/data/cal_v2_imu.json");
+  ASSERT_TRUE(cal.accel.has_value());
+  const Correction g = make_correction(cal.model);
+  TriadModel am;
+  am.M = cal.accel->M;
+  const Eigen::Matrix3d A_a = make_correction(am).A;
+  for (int i = 0; i < 9; ++i) EXPECT_EQ(firmware_generated_imu_accel_A()[i], A_a(i / 3, i % 3)) << i;
+  std::mt19937_64 rng(23);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int k = 0; k < 500; ++k) {
+    const Eigen::Vector3d w(200 * u(rng), 200 * u(rng), 200 * u(rng)), a(12 * u(rng), 12 * u(rng), 12 * u(rng));
+    Eigen::Vector3d w_c, a_c;
+    library_correct(g.A, g.b_rad_s * units::kDegPerRad, A_a, cal.accel->b_m_s2, Eigen::Matrix3d::Zero(), w, a, w_c, a_c);
+    double wo[3], ao[3];
+    firmware_correct_generated_imu_d(w.data(), a.data(), wo, ao);
+    for (int i = 0; i < 3; ++i) {
+      ASSERT_EQ(ao[i], a_c(i)) << k;
+      ASSERT_EQ(wo[i], w_c(i)) << k;
+    }
+  }
 }
 
 TEST(Runtime, CHeaderRejectsBadNamesAndWritesRadPerSecond) {
-  EXPECT_THROW(io::calibration_c_header(model(), {"9abc", io::HeaderRateUnit::kDegPerSecond, ""}), std::invalid_argument);
-  const std::string h = io::calibration_c_header(model(), {"g", io::HeaderRateUnit::kRadPerSecond, ""});
-  EXPECT_NE(h.find("static const float g_bias_rad_s[3]"), std::string::npos);
-  EXPECT_NE(h.find("#define G_CALIBRATION_F"), std::string::npos);
+  EXPECT_THROW(io::calibration_c_header(model(), {"9abc", io::HeaderRateUnit::kDegPerSecond, "", io::HeaderScalar::kDouble}),
+               std::invalid_argument);
+  const std::string h = io::calibration_c_header(model(), {"g", io::HeaderRateUnit::kRadPerSecond, "", io::HeaderScalar::kFloat});
+  EXPECT_NE(h.find("#define G_GYRO_BIAS_RAD_S {"), std::string::npos);
+  EXPECT_NE(h.find("#define G_K_GA_RAD_S_PER_M_S2 {"), std::string::npos);
+  EXPECT_NE(h.find("#define G_IMU_CALIBRATION_F"), std::string::npos);
 }

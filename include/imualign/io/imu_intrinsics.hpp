@@ -13,10 +13,15 @@
 // Ta = M_accel * R_IMU_global^T, and the gyro is split from M_gyro * R_IMU_global^T.
 // R_IMU_global is written as the extra key imualign_R_IMU_global (estimators ignore it);
 // it is what the extrinsics must account for when I is not the platform frame.
-// Tg (g-sensitivity, rad/s per m/s^2) is written as zero: imualign does not estimate it.
+// Tg (g-sensitivity, rad/s per m/s^2) = K_ga R_IMU_global^T from the calibration's
+// gyro_g_sensitivity, zero without one. The file starts "%YAML 1.0" and "---", which both
+// OpenCV's FileStorage (OpenVINS) and PyYAML read.
 #include <Eigen/Core>
 #include <optional>
 #include <string>
+
+#include "imualign/core/estimate.hpp"
+#include "imualign/io/kalibr_imu.hpp"
 
 namespace imualign::io {
 
@@ -46,7 +51,16 @@ ImuIntrinsics intrinsics_from_models(const Eigen::Matrix3d& M_gyro, const std::o
 Eigen::Matrix3d gyro_M_from_intrinsics(const ImuIntrinsics& in);
 Eigen::Matrix3d accel_M_from_intrinsics(const ImuIntrinsics& in);
 
-// The YAML text (%YAML:1.0, one imu0 block, matrices as rows, units in comments).
+// From an IMU calibration: its gyro and accelerometer M (identity for a sensor it lacks),
+// Tg from its g-sensitivity.
+ImuIntrinsics intrinsics_from_calibration(const ImuCalibration& cal);
+
+// The OpenVINS kalibr_imu_chain.yaml of `cal`. Refuses (std::invalid_argument) unless
+// `noise` holds all four densities, each > 0: OpenVINS reports "unable to parse all
+// parameters" without them. Comment lines say which sensor the file does not calibrate.
+std::string openvins_imu_chain_yaml(const ImuCalibration& cal, const KalibrImu& noise, const std::string& comment = "");
+
+// The YAML text (%YAML 1.0 and ---, one imu0 block, matrices as rows, units in comments).
 std::string imu_chain_yaml(const ImuIntrinsics& in, const ImuChainFields& fields, const std::string& comment = "");
 
 struct ImuChainFile {

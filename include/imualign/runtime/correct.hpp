@@ -3,6 +3,19 @@
 //
 //   corrected = A * (raw - bias)        (spec E15; A = M^-1 from `imualign calibrate`)
 //
+// and of a whole IMU (docs/firmware.md), accelerometer first, then the gyro with its
+// g-sensitivity applied to the corrected specific force:
+//
+//   a_c = A_a (a - b_a);   w_c = A_g (w - b_g - K_ga a_c)
+//
+// Every matrix-vector product sums in column order, r_i = (A_i0 v0 + A_i1 v1) + A_i2 v2,
+// and w - b_g - K_ga a_c is (w - b_g) - (K_ga a_c): the arithmetic of
+// include/imualign/core/imu_correction.hpp, the library's definition `apply` uses, so that
+// in double and in the same unit the result equals the library's bit for bit
+// (tests/runtime: the consistency test) on a target without fused multiply-add (x86-64
+// baseline); where the compiler may fuse (-mfma, ARMv8), build both with
+// -ffp-contract=off to keep that equality.
+//
 // C++17, no heap, no exceptions, no RTTI, no Eigen, no <cmath>: it builds with
 // -fno-exceptions -fno-rtti for a microcontroller. Templated on the scalar (float or
 // double). `raw` and `bias` must share one unit (deg/s, rad/s or LSB: whatever the
@@ -50,6 +63,45 @@ constexpr void correct(const Calibration<T>& cal, const T* raw, T* out) noexcept
   out[2] = c.v[2];
 }
 
+// A whole IMU: gyro and accelerometer triads, the gyro's g-sensitivity K_ga (gyro unit per
+// m/s^2 of corrected specific force, row-major) and which triads are calibrated (a triad
+// with has_... == 0 is passed through unchanged).
+template <typename T>
+struct ImuCalibration {
+  Calibration<T> gyro;
+  Calibration<T> accel;
+  T K_ga[3][3];
+  int has_gyro;
+  int has_accel;
+};
+
+// r = A v, summed in column order.
+template <typename T>
+constexpr void multiply(const T (&A)[3][3], const T* v, T* r) noexcept {
+  for (std::size_t i = 0; i < 3; ++i) r[i] = A[i][0] * v[0] + A[i][1] * v[1] + A[i][2] * v[2];
+}
+
+// a_c = A_a (a - b_a); w_c = A_g (w - b_g - K_ga a_c). Outputs may alias the inputs.
+template <typename T>
+constexpr void correct_imu(const ImuCalibration<T>& cal, const T* gyro, const T* accel, T* gyro_out, T* accel_out) noexcept {
+  T a[3] = {accel[0], accel[1], accel[2]};
+  if (cal.has_accel) {
+    const T d[3] = {a[0] - cal.accel.bias[0], a[1] - cal.accel.bias[1], a[2] - cal.accel.bias[2]};
+    multiply(cal.accel.A, d, a);
+  }
+  T w[3] = {gyro[0], gyro[1], gyro[2]};
+  if (cal.has_gyro) {
+    T k[3] = {};
+    multiply(cal.K_ga, a, k);
+    const T d[3] = {(w[0] - cal.gyro.bias[0]) - k[0], (w[1] - cal.gyro.bias[1]) - k[1], (w[2] - cal.gyro.bias[2]) - k[2]};
+    multiply(cal.gyro.A, d, w);
+  }
+  for (std::size_t i = 0; i < 3; ++i) {
+    accel_out[i] = a[i];
+    gyro_out[i] = w[i];
+  }
+}
+
 // Corrects `count` interleaved samples x0 y0 z0 x1 y1 z1 ... in place.
 template <typename T>
 constexpr void correct_buffer(const Calibration<T>& cal, T* xyz, std::size_t count) noexcept {
@@ -74,9 +126,34 @@ typedef struct imualign_calibration_d {
   double bias[3];
 } imualign_calibration_d;
 
+/* A whole IMU (imualign_imu_calibration_d cal = <NAME>_IMU_CALIBRATION_D from the
+ * generated header): gyro and accelerometer triads, K_ga (gyro unit per m/s^2), flags. */
+typedef struct imualign_imu_calibration_f {
+  imualign_calibration_f gyro;
+  imualign_calibration_f accel;
+  float K_ga[3][3];
+  int has_gyro;  /* 0: gyro passed through */
+  int has_accel; /* 0: accelerometer passed through */
+} imualign_imu_calibration_f;
+
+typedef struct imualign_imu_calibration_d {
+  imualign_calibration_d gyro;
+  imualign_calibration_d accel;
+  double K_ga[3][3];
+  int has_gyro;
+  int has_accel;
+} imualign_imu_calibration_d;
+
 /* out = A (raw - bias); out may alias raw. */
 void imualign_correct_f(const imualign_calibration_f* cal, const float raw[3], float out[3]);
 void imualign_correct_d(const imualign_calibration_d* cal, const double raw[3], double out[3]);
+
+/* accel_out = A_a (accel - b_a); gyro_out = A_g (gyro - b_g - K_ga accel_out). Outputs may
+ * alias the inputs. */
+void imualign_correct_imu_f(const imualign_imu_calibration_f* cal, const float gyro[3], const float accel[3],
+                            float gyro_out[3], float accel_out[3]);
+void imualign_correct_imu_d(const imualign_imu_calibration_d* cal, const double gyro[3], const double accel[3],
+                            double gyro_out[3], double accel_out[3]);
 
 #ifdef __cplusplus
 }  /* extern "C" */
@@ -93,6 +170,18 @@ constexpr Calibration<T> from_c(const C& c) noexcept {
   }
   return cal;
 }
+template <typename T, typename C>
+constexpr ImuCalibration<T> imu_from_c(const C& c) noexcept {
+  ImuCalibration<T> cal{};
+  cal.gyro = from_c<T>(c.gyro);
+  cal.accel = from_c<T>(c.accel);
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) cal.K_ga[i][j] = c.K_ga[i][j];
+  }
+  cal.has_gyro = c.has_gyro;
+  cal.has_accel = c.has_accel;
+  return cal;
+}
 }  // namespace imualign::runtime::detail
 
 extern "C" void imualign_correct_f(const imualign_calibration_f* cal, const float raw[3], float out[3]) {
@@ -100,5 +189,15 @@ extern "C" void imualign_correct_f(const imualign_calibration_f* cal, const floa
 }
 extern "C" void imualign_correct_d(const imualign_calibration_d* cal, const double raw[3], double out[3]) {
   imualign::runtime::correct(imualign::runtime::detail::from_c<double>(*cal), raw, out);
+}
+#endif
+#if defined(__cplusplus) && defined(IMUALIGN_RUNTIME_IMPLEMENTATION)
+extern "C" void imualign_correct_imu_f(const imualign_imu_calibration_f* cal, const float gyro[3], const float accel[3],
+                                       float gyro_out[3], float accel_out[3]) {
+  imualign::runtime::correct_imu(imualign::runtime::detail::imu_from_c<float>(*cal), gyro, accel, gyro_out, accel_out);
+}
+extern "C" void imualign_correct_imu_d(const imualign_imu_calibration_d* cal, const double gyro[3], const double accel[3],
+                                       double gyro_out[3], double accel_out[3]) {
+  imualign::runtime::correct_imu(imualign::runtime::detail::imu_from_c<double>(*cal), gyro, accel, gyro_out, accel_out);
 }
 #endif

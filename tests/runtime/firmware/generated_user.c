@@ -1,13 +1,49 @@
-/* Plain C (C11): includes the header `imualign export --format c-header` generated from
- * tests/runtime/data/cal_v1.json at build time and corrects through the C interface. */
+/* Plain C (C11): includes the headers `imualign export --format c-header` generated at
+ * build time (tests/CMakeLists.txt) and corrects through the C interface:
+ *   test_gyro_calibration.h      from tests/runtime/data/cal_v1.json, double
+ *   test_gyro_f_calibration.h    the same, --c-type float
+ *   test_imu_calibration.h       from tests/runtime/data/cal_v2_imu.json (gyro + accelerometer), double */
 #include "imualign/runtime/correct.hpp"
 #include "test_gyro_calibration.h"
+#include "test_gyro_f_calibration.h"
+#include "test_imu_calibration.h"
+
+#if TEST_GYRO_FORMAT_VERSION != 2 || !TEST_GYRO_HAS_GYRO || TEST_GYRO_HAS_ACCEL || TEST_GYRO_HAS_G_SENSITIVITY
+#error "test_gyro_calibration.h: expected a version-2 gyro-only header"
+#endif
+#if !TEST_IMU_HAS_GYRO || !TEST_IMU_HAS_ACCEL
+#error "test_imu_calibration.h: expected gyro and accelerometer"
+#endif
 
 void firmware_correct_generated(const float raw_dps[3], float out_dps[3]) {
-  static const imualign_calibration_f cal = TEST_GYRO_CALIBRATION_F;
-  imualign_correct_f(&cal, raw_dps, out_dps);
+  static const imualign_imu_calibration_f cal = TEST_GYRO_F_IMU_CALIBRATION_F;
+  const float accel[3] = {0.0f, 0.0f, 9.81f};
+  float accel_out[3];
+  imualign_correct_imu_f(&cal, raw_dps, accel, out_dps, accel_out);
 }
 
-/* The arrays the header declares, for the test to compare with the calibration file. */
-const float* firmware_generated_A(void) { return &test_gyro_A[0][0]; }
-const float* firmware_generated_bias_dps(void) { return test_gyro_bias_dps; }
+void firmware_correct_generated_imu_d(const double gyro_dps[3], const double accel_m_s2[3], double gyro_out[3],
+                                      double accel_out[3]) {
+  static const imualign_imu_calibration_d cal = TEST_IMU_IMU_CALIBRATION_D;
+  imualign_correct_imu_d(&cal, gyro_dps, accel_m_s2, gyro_out, accel_out);
+}
+
+void firmware_correct_generated_gyro_d(const double gyro_dps[3], const double accel_m_s2[3], double gyro_out[3],
+                                       double accel_out[3]) {
+  static const imualign_imu_calibration_d cal = TEST_GYRO_IMU_CALIBRATION_D;
+  imualign_correct_imu_d(&cal, gyro_dps, accel_m_s2, gyro_out, accel_out);
+}
+
+/* The matrices the headers define, for the test to compare with the calibration files. */
+const float* firmware_generated_A(void) {
+  static const float A[3][3] = TEST_GYRO_F_GYRO_A;
+  return &A[0][0];
+}
+const float* firmware_generated_bias_dps(void) {
+  static const float b[3] = TEST_GYRO_F_GYRO_BIAS_DPS;
+  return b;
+}
+const double* firmware_generated_imu_accel_A(void) {
+  static const double A[3][3] = TEST_IMU_ACCEL_A;
+  return &A[0][0];
+}

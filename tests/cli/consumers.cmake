@@ -1,0 +1,48 @@
+# imualign export (issue 11 item 3, issue 14 item 2): every format from gyro-only and
+# two-sensor calibration files, the refusals, and every export read back by its
+# consumer's own parser (tests/cli/scripts/consumers_parse_back.py: PyYAML, OpenCV
+# FileStorage, json, imu_tk's whitespace reader). Fixtures: tests/runtime/data/.
+set(cons_v1 ${IMUALIGN_SOURCE}/tests/runtime/data/cal_v1.json)
+set(cons_v2 ${IMUALIGN_SOURCE}/tests/runtime/data/cal_v2_imu.json)
+set(cons_cat ${IMUALIGN_SOURCE}/tests/cli/catalogue)
+imualign_cli_test(NAME export.help ARGS export --help STDOUT "c-header.*openvins.*kalibr.*imu-tk.*imucal.*Examples")
+imualign_cli_test(NAME export.c_header ARGS export --calibration ${cons_v1} --format c-header --name fw_gyro
+  STDOUT "#define FW_GYRO_HAS_GYRO 1.*#define FW_GYRO_HAS_ACCEL 0.*#define FW_GYRO_GYRO_A \\{\\{0\\.99840028461507135, .*#define FW_GYRO_GYRO_BIAS_DPS \\{0\\.20278417916791311, .*#define FW_GYRO_IMU_CALIBRATION_D")
+imualign_cli_test(NAME export.c_header_rad_s_float ARGS export --calibration ${cons_v1} --format c-header --unit rad_s --c-type float
+  STDOUT "#define IMUALIGN_IMU_GYRO_BIAS_RAD_S \\{0\\.0035[0-9]*f.*IMUALIGN_IMU_K_GA_RAD_S_PER_M_S2.*#define IMUALIGN_IMU_IMU_CALIBRATION_F")
+imualign_cli_test(NAME export.c_header_two_sensors ARGS export --calibration ${cons_v2} --format c-header --name imu
+  STDOUT "#define IMU_HAS_ACCEL 1.*#define IMU_ACCEL_BIAS_M_S2 \\{0\\.051999999999999998, -0\\.031, 0\\.11799999999999999\\}")
+imualign_cli_test(NAME export.openvins ARGS export --calibration ${cons_v2} --format openvins --noise ${cons_cat}/consumers_allan_imu.json
+  --update-rate-hz 500 STDOUT "^%YAML 1\\.0\n---\n.*accelerometer_noise_density: 0\\.002 .*gyroscope_random_walk: 1\\.9999999999999999e-06 .*update_rate: 500\\.0.*model: \"kalibr\".*Tw:.*R_IMUtoGYRO:.*Ta:.*R_IMUtoACC:.*Tg:")
+imualign_cli_test(NAME export.openvins_needs_noise ARGS export --calibration ${cons_v1} --format openvins --out ov_none.yaml
+  EXIT 1 STDERR "--noise allan.json is required: OpenVINS refuses" MUST_NOT_EXIST ov_none.yaml)
+imualign_cli_test(NAME export.kalibr ARGS export --calibration ${cons_v1} --format kalibr --noise ${cons_cat}/consumers_allan_imu.json
+  --rostopic /imu/data STDOUT "rostopic: /imu/data\nupdate_rate: 200\\.0  # Hz\naccelerometer_noise_density: 0\\.002  # m/s\\^2/sqrt\\(Hz\\)")
+imualign_cli_test(NAME export.imu_tk ARGS export --calibration ${cons_v2} --format imu-tk --out exp_imutk
+  STDERR "wrote exp_imutk_gyro\\.calib.*wrote exp_imutk_acc\\.calib" MUST_EXIST exp_imutk_acc.calib)
+imualign_cli_test(NAME export.imu_tk_needs_prefix ARGS export --calibration ${cons_v1} --format imu-tk EXIT 1
+  STDERR "--out PREFIX is required")
+imualign_cli_test(NAME export.imucal ARGS export --calibration ${cons_v2} --format imucal
+  STDOUT "\"gyr_unit\": \"deg/s\".*\"K_a\": \\[.*\"K_ga\": \\[.*\"cal_type\": \"Ferraris\",\n    \"_format_version\": \"2\\.0\\.0\"")
+imualign_cli_test(NAME export.imucal_gyro_only ARGS export --calibration ${cons_v1} --format imucal --unit rad_s
+  STDOUT "\"gyr_unit\": \"rad/s\".*\"K_a\": null,.*\"b_a\": null,.*\"K_g\": \\[")
+imualign_cli_test(NAME export.noise_not_used ARGS export --calibration ${cons_v1} --format imucal --noise ${cons_cat}/consumers_allan_imu.json
+  --out exp_unused.json EXIT 1 STDERR "--noise: only used by --format openvins and kalibr" MUST_NOT_EXIST exp_unused.json)
+imualign_cli_test(NAME export.noise_not_allan ARGS export --calibration ${cons_v1} --format kalibr --noise ${cons_v1}
+  --out exp_not_allan.yaml EXIT 1 STDERR "imualign-allan" MUST_NOT_EXIST exp_not_allan.yaml)
+imualign_cli_test(NAME export.bad_format ARGS export --calibration ${cons_v1} --format matlab EXIT 2)
+imualign_cli_test(NAME export.bad_name ARGS export --calibration ${cons_v1} --format c-header --name 9x --out bad.h
+  EXIT 1 STDERR "not a C identifier" MUST_NOT_EXIST bad.h)
+
+# Catalogue rows (exact message after the input's name, exit 1, no output left).
+bad_input(consumers_openvins_gyro_noise_only 1 export --noise consumers_allan_gyro_only.json
+  ": no accelerometer_noise_density (the allan JSON has no fitted channel of that sensor)" --calibration ${cons_v2} --format openvins)
+bad_input(consumers_kalibr_zero_random_walk 1 export --noise consumers_allan_zero_rw.json
+  ": gyroscope_random_walk is 0 (not resolved by the Allan fit); Kalibr and OpenVINS need a positive value: record longer"
+  --calibration ${cons_v1} --format kalibr)
+
+# The consumers' own parsers on the CLI's exports.
+add_test(NAME cli.export.consumers_parse_back
+  COMMAND /usr/bin/python3 ${IMUALIGN_SOURCE}/tests/cli/scripts/consumers_parse_back.py $<TARGET_FILE:imualign_cli>
+          ${IMUALIGN_SOURCE} ${CLI_WORK}/consumers_parse_back "${IMUALIGN_OPENCV_READER}")
+set_tests_properties(cli.export.consumers_parse_back PROPERTIES LABELS cli FAIL_REGULAR_EXPRESSION "FAIL ")
