@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <string>
 
+#include "calibration_adapter.hpp"
 #include "cli_util.hpp"
 #include "command.hpp"
 #include "imualign/core/units.hpp"
@@ -16,7 +17,8 @@ namespace {
 
 struct ReportFlags {
   std::string calibration, budget, allan, out, title = "imualign report";
-  double axis_to_frame_limit_deg = NAN, axis_to_axis_limit_deg = NAN;
+  double axis_to_frame_limit_deg = NAN, axis_to_axis_limit_deg = NAN, accel_axis_to_frame_limit_deg = NAN,
+         accel_axis_to_axis_limit_deg = NAN;
 };
 
 int run_report(const ReportFlags& f) {
@@ -27,12 +29,21 @@ int run_report(const ReportFlags& f) {
     return io::read_json_file(path);
   };
   if (!f.calibration.empty()) {
-    data.calibration = report::calibration_section_from_json(add_input("calibration", f.calibration), f.calibration);
+    const io::Json j = add_input("calibration", f.calibration);
+    // TEMPORARY adapter until read_imu_calibration lands.
+    data.calibration = report::calibration_section(read_imu_calibration_adapter(f.calibration));
+    report::add_segment_residuals_from_json(*data.calibration, j, f.calibration);
   }
   if (!f.budget.empty()) data.budget = report::budget_section_from_json(add_input("budget", f.budget), f.budget);
   if (!f.allan.empty()) data.allan = report::allan_channels_from_json(add_input("allan", f.allan), f.allan);
   if (!std::isnan(f.axis_to_frame_limit_deg)) data.limits.axis_to_frame_rad = units::deg_to_rad(f.axis_to_frame_limit_deg);
   if (!std::isnan(f.axis_to_axis_limit_deg)) data.limits.axis_to_axis_rad = units::deg_to_rad(f.axis_to_axis_limit_deg);
+  if (!std::isnan(f.accel_axis_to_frame_limit_deg)) {
+    data.limits.accel_axis_to_frame_rad = units::deg_to_rad(f.accel_axis_to_frame_limit_deg);
+  }
+  if (!std::isnan(f.accel_axis_to_axis_limit_deg)) {
+    data.limits.accel_axis_to_axis_rad = units::deg_to_rad(f.accel_axis_to_axis_limit_deg);
+  }
   if (!data.calibration && !data.budget && data.allan.empty()) {
     throw std::invalid_argument("nothing to report: give --calibration, --budget and/or --allan");
   }
@@ -48,16 +59,24 @@ Subcommand add_report(CLI::App& root) {
   auto f = std::make_shared<ReportFlags>();
   CLI::App* app = root.add_subcommand("report", "One self-contained HTML report (inline SVG plots, tables with units)");
   app->footer(
-      "Sections: Allan deviation (log-log, confidence bounds, fitted terms and asymptotes; deg/h vs s), calibration\n"
-      "residuals per segment (deg/h), decomposed misalignment (deg) against the datasheet limits, the budget's Monte\n"
-      "Carlo histogram (deg), and every input with its SHA-256. No scripts, no network.\n"
+      "Sections: Allan deviation (log-log, confidence bounds, fitted terms and asymptotes; deg/h vs s), the\n"
+      "calibration of any method (gyro and/or accelerometer: M, A, bias, residual check, decomposed misalignment\n"
+      "(deg) against the datasheet limits, K_ga; residuals per segment (deg/h) for the rate table), the budget's\n"
+      "Monte Carlo histogram (deg), and every input with its SHA-256. No scripts, no network.\n"
       "Example:\n  imualign report --calibration cal.json --budget budget.json --allan allan.json \\\n"
       "      --axis-to-frame-limit-deg 1 --axis-to-axis-limit-deg 0.05 --out report.html");
-  app->add_option("--calibration", f->calibration, "Calibration JSON from 'imualign calibrate'")->check(CLI::ExistingFile);
+  app->add_option("--calibration", f->calibration, "Calibration JSON of any method (gyro, accelerometer or both)")
+      ->check(CLI::ExistingFile);
   app->add_option("--budget", f->budget, "Budget JSON from 'imualign budget --out'")->check(CLI::ExistingFile);
   app->add_option("--allan", f->allan, "Allan JSON from 'imualign allan --json'")->check(CLI::ExistingFile);
-  app->add_option("--axis-to-frame-limit-deg", f->axis_to_frame_limit_deg, "Datasheet axis-to-frame limit, deg")->check(CLI::PositiveNumber);
-  app->add_option("--axis-to-axis-limit-deg", f->axis_to_axis_limit_deg, "Datasheet axis-to-axis limit, deg")->check(CLI::PositiveNumber);
+  app->add_option("--axis-to-frame-limit-deg", f->axis_to_frame_limit_deg, "Datasheet gyro axis-to-frame limit, deg")->check(CLI::PositiveNumber);
+  app->add_option("--axis-to-axis-limit-deg", f->axis_to_axis_limit_deg, "Datasheet gyro axis-to-axis limit, deg")->check(CLI::PositiveNumber);
+  app->add_option("--accel-axis-to-frame-limit-deg", f->accel_axis_to_frame_limit_deg,
+                  "Datasheet accelerometer axis-to-frame limit, deg")
+      ->check(CLI::PositiveNumber);
+  app->add_option("--accel-axis-to-axis-limit-deg", f->accel_axis_to_axis_limit_deg,
+                  "Datasheet accelerometer axis-to-axis limit, deg")
+      ->check(CLI::PositiveNumber);
   app->add_option("--title", f->title, "Report title")->capture_default_str();
   app->add_option("--out", f->out, "Output HTML file")->required();
   return {app, [f] { return run_report(*f); }};

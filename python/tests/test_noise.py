@@ -6,6 +6,8 @@ import json
 import math
 import os
 
+import re
+
 import numpy as np
 import pytest
 
@@ -127,7 +129,12 @@ def test_kalibr_yaml_matches_cli(record):
     imu.gyroscope_noise_density = max(t.N.value for t in terms)
     imu.gyroscope_random_walk = max(t.K.value for t in terms)
     text = ia.kalibr_imu_yaml(imu, f"imualign allan {path} (largest axis per sensor; docs/noise.md)")
-    assert text == (d / "imu.yaml").read_text()
+    cli = (d / "imu.yaml").read_text()
+    # The one Kalibr writer (io/kalibr_imu) writes 17 digits: the fit here and in the CLI may
+    # differ in the last bits, so the values are compared to 1e-12 and the rest as text.
+    num = re.compile(r"(: )([-0-9.e+]+)(  #)")
+    assert num.sub(r"\1N\3", text) == num.sub(r"\1N\3", cli)
+    np.testing.assert_allclose([float(m.group(2)) for m in num.finditer(text)], [float(m.group(2)) for m in num.finditer(cli)], rtol=1e-12)
     assert "accelerometer" not in text and "gyroscope_noise_density: " in text
 
 

@@ -126,74 +126,12 @@ std::string allan_section(const std::vector<AllanChannel>& channels) {
 
 // ---- Calibration ---------------------------------------------------------------------
 
-std::string calibration_html(const CalibrationSection& c, const DatasheetLimits& limits) {
+// The decomposition of one triad's M against the datasheet limits, as a bar plot and a
+// table. `id` prefixes the element ids ("" for the gyro: misalignment-plot, decomposition).
+std::string decomposition_html(const TriadSection& t, const std::optional<double>& axis_to_frame_limit_rad,
+                               const std::optional<double>& axis_to_axis_limit_rad, const std::string& id) {
   std::ostringstream o;
-  o << "<h2 id=\"calibration\">Calibration (" << escape(c.method) << ")</h2>\n"
-    << "<p class=\"note\">Model: G = M &omega;<sub>global</sub> + b; correction &omega;<sub>global</sub> = A (G &minus; b), A = M<sup>-1</sup>.</p>\n";
-  if (c.suspect) {
-    o << "<p class=\"fail\">"
-      << escape(c.check_summary.empty()
-                    ? "SUSPECT: the residuals are inconsistent with the noise (chi-squared p-value below the limit)."
-                    : c.check_summary)
-      << "</p>\n";
-  } else if (!c.check_summary.empty()) {
-    o << "<p class=\"note\">Residual check: " << escape(c.check_summary) << "</p>\n";
-  }
-  o << matrix_table(c.M, "M (dimensionless)") << matrix_table(c.A, "A = M^-1 (dimensionless)");
-  o << "<table><caption>Bias</caption><tr><th></th><th>x</th><th>y</th><th>z</th></tr><tr><td class=\"l\">b, deg/s</td>";
-  for (int i = 0; i < 3; ++i) o << "<td>" << fmt(units::rad_s_to_dps(c.bias_rad_s(i)), 6) << "</td>";
-  o << "</tr></table>\n";
-
-  // Residuals per segment.
-  if (!c.residuals.empty()) {
-    std::vector<double> all;
-    std::vector<std::pair<double, std::string>> cats;
-    for (std::size_t k = 0; k < c.residuals.size(); ++k) {
-      const auto& r = c.residuals[k];
-      cats.emplace_back(static_cast<double>(k), r.label.empty() ? std::to_string(r.step + 1) : r.label);
-      for (int i = 0; i < 3; ++i) {
-        all.push_back((r.residual_rad_s(i) + r.sigma_rad_s(i)) * kDegHPerRadS);
-        all.push_back((r.residual_rad_s(i) - r.sigma_rad_s(i)) * kDegHPerRadS);
-      }
-    }
-    Axis x{-0.6, static_cast<double>(c.residuals.size()) - 0.4, false, "segment"};
-    SvgPlot plot("residual-plot", "Residual of every segment, G_k - (M omega_k + b), with 1-sigma of the segment mean", x,
-                 SvgPlot::fit_linear(all, "residual, deg/h", true), 900, 400);
-    plot.categories(cats);
-    plot.hline(0.0, "#888", "0", "zero");
-    for (int i = 0; i < 3; ++i) {
-      std::vector<double> xs, ys, lo, hi;
-      for (std::size_t k = 0; k < c.residuals.size(); ++k) {
-        const auto& r = c.residuals[k];
-        xs.push_back(static_cast<double>(k) + (i - 1) * 0.18);
-        ys.push_back(r.residual_rad_s(i) * kDegHPerRadS);
-        lo.push_back((r.residual_rad_s(i) - r.sigma_rad_s(i)) * kDegHPerRadS);
-        hi.push_back((r.residual_rad_s(i) + r.sigma_rad_s(i)) * kDegHPerRadS);
-      }
-      plot.error_bars(xs, lo, hi, kAxisColor[i], "errorbars");
-      plot.markers(xs, ys, kAxisColor[i], "residual-points");
-      plot.legend(std::string("gyro ") + kAxisName[i], kAxisColor[i]);
-    }
-    o << plot.str();
-    o << "<table id=\"segments\"><caption>Segments</caption><tr><th class=\"l\">segment</th><th>used</th>";
-    for (int i = 0; i < 3; ++i) o << "<th>residual " << kAxisName[i] << ", deg/h</th>";
-    for (int i = 0; i < 3; ++i) o << "<th>1-sigma " << kAxisName[i] << ", deg/h</th>";
-    o << "</tr>\n";
-    for (const auto& r : c.residuals) {
-      o << "<tr><td class=\"l\">" << escape(r.label) << "</td><td>" << (r.used ? "yes" : "no") << "</td>";
-      for (int i = 0; i < 3; ++i) o << "<td>" << fmt(r.residual_rad_s(i) * kDegHPerRadS) << "</td>";
-      for (int i = 0; i < 3; ++i) o << "<td>" << fmt(r.sigma_rad_s(i) * kDegHPerRadS) << "</td>";
-      o << "</tr>\n";
-    }
-    o << "</table>\n";
-    if (c.dof > 0) {
-      o << "<p class=\"note\">chi-squared per axis (dof " << c.dof << "): " << fmt(c.chi2(0)) << ", " << fmt(c.chi2(1))
-        << ", " << fmt(c.chi2(2)) << "</p>\n";
-    }
-  }
-
-  // Decomposed misalignment against the datasheet.
-  const MisalignmentDecomposition& d = c.decomposition;
+  const MisalignmentDecomposition& d = t.decomposition;
   struct Row {
     std::string name;
     double value_deg, sigma_deg;
@@ -204,11 +142,11 @@ std::string calibration_html(const CalibrationSection& c, const DatasheetLimits&
   const char* pairs[3] = {"xy", "xz", "yz"};
   for (int i = 0; i < 3; ++i) {
     rows.push_back({std::string("axis-to-frame ") + kAxisName[i], units::rad_to_deg(d.axis_to_frame_rad(i)),
-                    c.sigma ? units::rad_to_deg(c.sigma->axis_to_frame_rad(i)) : NAN, lim(limits.axis_to_frame_rad)});
+                    t.sigma ? units::rad_to_deg(t.sigma->axis_to_frame_rad(i)) : NAN, lim(axis_to_frame_limit_rad)});
   }
   for (int i = 0; i < 3; ++i) {
     rows.push_back({std::string("axis-to-axis ") + pairs[i], units::rad_to_deg(d.axis_to_axis_rad(i)),
-                    c.sigma ? units::rad_to_deg(c.sigma->axis_to_axis_rad(i)) : NAN, lim(limits.axis_to_axis_rad)});
+                    t.sigma ? units::rad_to_deg(t.sigma->axis_to_axis_rad(i)) : NAN, lim(axis_to_axis_limit_rad)});
   }
   std::vector<double> vals;
   for (const Row& r : rows) {
@@ -217,7 +155,8 @@ std::string calibration_html(const CalibrationSection& c, const DatasheetLimits&
   }
   std::vector<std::pair<double, std::string>> cats;
   for (std::size_t k = 0; k < rows.size(); ++k) cats.emplace_back(static_cast<double>(k), rows[k].name);
-  SvgPlot plot("misalignment-plot", "Decomposed misalignment |angle| with 1-sigma, against the datasheet limits",
+  const std::string sensor = sensor_kind_name(t.kind);
+  SvgPlot plot(id + "misalignment-plot", "Decomposed " + sensor + " misalignment |angle| with 1-sigma, against the datasheet limits",
                Axis{-0.6, static_cast<double>(rows.size()) - 0.4, false, "term"},
                SvgPlot::fit_linear(vals, "angle, deg", true), 900, 400);
   plot.categories(cats);
@@ -230,19 +169,20 @@ std::string calibration_html(const CalibrationSection& c, const DatasheetLimits&
       plot.error_bars({x}, {std::abs(r.value_deg) - r.sigma_deg}, {std::abs(r.value_deg) + r.sigma_deg}, "#222", "errorbars");
     }
   }
-  if (limits.axis_to_frame_rad) {
-    plot.hline(units::rad_to_deg(*limits.axis_to_frame_rad), "#c00",
-               "axis-to-frame limit " + fmt(units::rad_to_deg(*limits.axis_to_frame_rad)) + " deg", "limit");
+  if (axis_to_frame_limit_rad) {
+    plot.hline(units::rad_to_deg(*axis_to_frame_limit_rad), "#c00",
+               "axis-to-frame limit " + fmt(units::rad_to_deg(*axis_to_frame_limit_rad)) + " deg", "limit");
   }
-  if (limits.axis_to_axis_rad) {
-    plot.hline(units::rad_to_deg(*limits.axis_to_axis_rad), "#e377c2",
-               "axis-to-axis limit " + fmt(units::rad_to_deg(*limits.axis_to_axis_rad)) + " deg", "limit");
+  if (axis_to_axis_limit_rad) {
+    plot.hline(units::rad_to_deg(*axis_to_axis_limit_rad), "#e377c2",
+               "axis-to-axis limit " + fmt(units::rad_to_deg(*axis_to_axis_limit_rad)) + " deg", "limit");
   }
   plot.legend("axis-to-frame", "#4c72b0");
   plot.legend("axis-to-axis", "#8172b2");
   plot.legend("over the limit", "#d62728");
   o << plot.str();
-  o << "<table id=\"decomposition\"><caption>Misalignment (exact decomposition of M)</caption><tr><th class=\"l\">term</th>"
+  o << "<table id=\"" << id << "decomposition\"><caption>" << escape(sensor)
+    << " misalignment (exact decomposition of M)</caption><tr><th class=\"l\">term</th>"
        "<th>value, deg</th><th>1-sigma, deg</th><th>datasheet limit, deg</th><th>verdict</th></tr>\n";
   for (const Row& r : rows) {
     o << "<tr><td class=\"l\">" << r.name << "</td><td>" << fmt(r.value_deg, 5) << "</td><td>" << fmt(r.sigma_deg, 3)
@@ -256,19 +196,117 @@ std::string calibration_html(const CalibrationSection& c, const DatasheetLimits&
   }
   for (int i = 0; i < 3; ++i) {
     o << "<tr><td class=\"l\">scale error " << kAxisName[i] << ", ppm</td><td>" << fmt((d.scale(i) - 1) * 1e6, 5)
-      << "</td><td>" << (c.sigma ? fmt(c.sigma->scale(i) * 1e6, 3) : "n/a") << "</td><td>-</td><td>-</td></tr>\n";
+      << "</td><td>" << (t.sigma ? fmt(t.sigma->scale(i) * 1e6, 3) : "n/a") << "</td><td>-</td><td>-</td></tr>\n";
   }
   o << "</table>\n";
-  if (c.accel) {
-    o << "<h3>Accelerometer</h3>" << matrix_table(c.accel->M, "M_accel (dimensionless)")
-      << "<table><caption>Accelerometer bias</caption><tr><th></th><th>x</th><th>y</th><th>z</th></tr><tr><td class=\"l\">b, m/s^2</td>";
-    for (int i = 0; i < 3; ++i) o << "<td>" << fmt(c.accel->b_m_s2(i), 6) << "</td>";
-    o << "</tr></table>\n";
+  return o.str();
+}
+
+// The residual check of one triad in words.
+std::string check_html(const TriadSection& t) {
+  if (t.suspect) {
+    return "<p class=\"fail\">" +
+           escape(t.check_summary.empty()
+                      ? "SUSPECT: the residuals are inconsistent with the noise (chi-squared p-value below the limit)."
+                      : t.check_summary) +
+           "</p>\n";
   }
-  if (!c.notes.empty()) {
-    o << "<ul class=\"note\">";
-    for (const auto& n : c.notes) o << "<li>" << escape(n) << "</li>";
-    o << "</ul>\n";
+  if (!t.check_summary.empty()) return "<p class=\"note\">Residual check: " + escape(t.check_summary) + "</p>\n";
+  return "<p class=\"note\">Residual check: none in this file.</p>\n";
+}
+
+std::string notes_html(const std::vector<std::string>& notes) {
+  if (notes.empty()) return "";
+  std::string s = "<ul class=\"note\">";
+  for (const auto& n : notes) s += "<li>" + escape(n) + "</li>";
+  return s + "</ul>\n";
+}
+
+std::string residuals_html(const CalibrationSection& c) {
+  std::ostringstream o;
+  std::vector<double> all;
+  std::vector<std::pair<double, std::string>> cats;
+  for (std::size_t k = 0; k < c.residuals.size(); ++k) {
+    const auto& r = c.residuals[k];
+    cats.emplace_back(static_cast<double>(k), r.label.empty() ? std::to_string(r.step + 1) : r.label);
+    for (int i = 0; i < 3; ++i) {
+      all.push_back((r.residual_rad_s(i) + r.sigma_rad_s(i)) * kDegHPerRadS);
+      all.push_back((r.residual_rad_s(i) - r.sigma_rad_s(i)) * kDegHPerRadS);
+    }
+  }
+  Axis x{-0.6, static_cast<double>(c.residuals.size()) - 0.4, false, "segment"};
+  SvgPlot plot("residual-plot", "Residual of every segment, G_k - (M omega_k + b), with 1-sigma of the segment mean", x,
+               SvgPlot::fit_linear(all, "residual, deg/h", true), 900, 400);
+  plot.categories(cats);
+  plot.hline(0.0, "#888", "0", "zero");
+  for (int i = 0; i < 3; ++i) {
+    std::vector<double> xs, ys, lo, hi;
+    for (std::size_t k = 0; k < c.residuals.size(); ++k) {
+      const auto& r = c.residuals[k];
+      xs.push_back(static_cast<double>(k) + (i - 1) * 0.18);
+      ys.push_back(r.residual_rad_s(i) * kDegHPerRadS);
+      lo.push_back((r.residual_rad_s(i) - r.sigma_rad_s(i)) * kDegHPerRadS);
+      hi.push_back((r.residual_rad_s(i) + r.sigma_rad_s(i)) * kDegHPerRadS);
+    }
+    plot.error_bars(xs, lo, hi, kAxisColor[i], "errorbars");
+    plot.markers(xs, ys, kAxisColor[i], "residual-points");
+    plot.legend(std::string("gyro ") + kAxisName[i], kAxisColor[i]);
+  }
+  o << plot.str();
+  o << "<table id=\"segments\"><caption>Segments</caption><tr><th class=\"l\">segment</th><th>used</th>";
+  for (int i = 0; i < 3; ++i) o << "<th>residual " << kAxisName[i] << ", deg/h</th>";
+  for (int i = 0; i < 3; ++i) o << "<th>1-sigma " << kAxisName[i] << ", deg/h</th>";
+  o << "</tr>\n";
+  for (const auto& r : c.residuals) {
+    o << "<tr><td class=\"l\">" << escape(r.label) << "</td><td>" << (r.used ? "yes" : "no") << "</td>";
+    for (int i = 0; i < 3; ++i) o << "<td>" << fmt(r.residual_rad_s(i) * kDegHPerRadS) << "</td>";
+    for (int i = 0; i < 3; ++i) o << "<td>" << fmt(r.sigma_rad_s(i) * kDegHPerRadS) << "</td>";
+    o << "</tr>\n";
+  }
+  o << "</table>\n";
+  if (c.dof > 0) {
+    o << "<p class=\"note\">chi-squared per axis (dof " << c.dof << "): " << fmt(c.chi2(0)) << ", " << fmt(c.chi2(1)) << ", "
+      << fmt(c.chi2(2)) << "</p>\n";
+  }
+  return o.str();
+}
+
+std::string calibration_html(const CalibrationSection& c, const DatasheetLimits& limits) {
+  std::ostringstream o;
+  std::string methods;
+  for (const auto* t : {&c.gyro, &c.accel}) {
+    if (*t && methods.find((*t)->method) == std::string::npos) methods += (methods.empty() ? "" : ", ") + (*t)->method;
+  }
+  o << "<h2 id=\"calibration\">Calibration (" << escape(methods) << ")</h2>\n"
+    << "<p class=\"note\">Corrected samples are in the frame '" << escape(c.frame) << "'. Gyro: "
+    << (c.gyro ? "calibrated" : "not in this file") << "; accelerometer: " << (c.accel ? "calibrated" : "not in this file")
+    << "; g-sensitivity: " << (c.K_ga_rad_s_per_m_s2 ? "calibrated" : "none") << ".</p>\n";
+  if (c.gyro) {
+    const TriadSection& g = *c.gyro;
+    o << "<h3 id=\"gyro\">Gyro</h3>\n"
+      << "<p class=\"note\">Model: G = M &omega;<sub>global</sub> + b; correction &omega;<sub>global</sub> = A (G &minus; b"
+      << (c.K_ga_rad_s_per_m_s2 ? " &minus; K<sub>ga</sub> a<sub>c</sub>" : "") << "), A = M<sup>-1</sup>.</p>\n"
+      << check_html(g) << matrix_table(g.M, "M (dimensionless)") << matrix_table(g.A, "A = M^-1 (dimensionless)")
+      << "<table><caption>Bias</caption><tr><th></th><th>x</th><th>y</th><th>z</th></tr><tr><td class=\"l\">b, deg/s</td>";
+    for (int i = 0; i < 3; ++i) o << "<td>" << fmt(units::rad_s_to_dps(g.bias_si(i)), 6) << "</td>";
+    o << "</tr></table>\n";
+    if (!c.residuals.empty()) o << residuals_html(c);
+    o << decomposition_html(g, limits.axis_to_frame_rad, limits.axis_to_axis_rad, "") << notes_html(g.notes);
+  }
+  if (c.K_ga_rad_s_per_m_s2) {
+    o << "<h3 id=\"g-sensitivity\">Gyro g-sensitivity</h3>\n"
+      << matrix_table(*c.K_ga_rad_s_per_m_s2 * (units::kDegPerRad * units::kSecondsPerHour), "K_ga, deg/h per m/s^2", 6);
+  }
+  if (c.accel) {
+    const TriadSection& a = *c.accel;
+    o << "<h3 id=\"accelerometer\">Accelerometer</h3>\n"
+      << "<p class=\"note\">Model: a<sub>m</sub> = M a<sub>global</sub> + b; correction a<sub>c</sub> = A (a<sub>m</sub> &minus; b), "
+         "A = M<sup>-1</sup>.</p>\n"
+      << check_html(a) << matrix_table(a.M, "M_accel (dimensionless)") << matrix_table(a.A, "A_accel = M_accel^-1 (dimensionless)")
+      << "<table><caption>Accelerometer bias</caption><tr><th></th><th>x</th><th>y</th><th>z</th></tr><tr><td class=\"l\">b, m/s^2</td>";
+    for (int i = 0; i < 3; ++i) o << "<td>" << fmt(a.bias_si(i), 6) << "</td>";
+    o << "</tr></table>\n"
+      << decomposition_html(a, limits.accel_axis_to_frame_rad, limits.accel_axis_to_axis_rad, "accel-") << notes_html(a.notes);
   }
   return o.str();
 }
@@ -355,45 +393,66 @@ std::string render_html(const ReportData& data) {
   return o.str();
 }
 
-CalibrationSection calibration_section(const calib::RateTableResult& r) {
+TriadSection triad_section(const TriadEstimate& e) {
+  TriadSection t;
+  t.kind = e.kind;
+  t.method = e.provenance.method.empty() ? "unknown method" : e.provenance.method;
+  t.M = e.M;
+  t.A = e.A;
+  t.bias_si = e.bias_si;
+  t.decomposition = e.decomposition;
+  // A file without sigmas has them all zero: no uncertainty known, not an exact estimate.
+  if (!e.sigma_decomposition.scale.isZero() || !e.sigma_decomposition.axis_to_frame_rad.isZero() ||
+      !e.sigma_decomposition.axis_to_axis_rad.isZero()) {
+    t.sigma = e.sigma_decomposition;
+  }
+  t.condition_number = e.condition_number;
+  t.suspect = e.check.suspect;
+  t.check_summary = e.check.summary;
+  t.notes = e.notes;
+  return t;
+}
+
+CalibrationSection calibration_section(const ImuCalibration& cal) {
+  if (!cal.gyro && !cal.accel) throw std::invalid_argument("calibration: neither a gyro nor an accelerometer estimate");
   CalibrationSection c;
-  c.method = calib::method_name(r.method);
-  c.M = r.model.M;
-  c.A = r.A;
-  c.bias_rad_s = r.model.b_rad_s;
-  c.decomposition = r.decomposition;
-  c.sigma = r.sigma_decomposition;
-  c.residuals = r.residuals;
-  c.chi2 = r.chi2;
-  c.dof = r.dof;
-  c.suspect = r.suspect;
-  c.check_summary = r.check.summary;
-  c.notes = r.notes;
+  c.frame = cal.frame;
+  if (cal.gyro) c.gyro = triad_section(*cal.gyro);
+  if (cal.accel) c.accel = triad_section(*cal.accel);
+  if (cal.gyro_g_sensitivity) c.K_ga_rad_s_per_m_s2 = cal.gyro_g_sensitivity->K_ga_rad_s_per_m_s2;
   return c;
 }
 
-CalibrationSection calibration_section_from_json(const io::Json& j, const std::string& file) {
-  const io::CalibrationFile cal = io::calibration_from_json(j, file);
-  CalibrationSection c;
-  c.method = cal.method;
-  c.M = cal.model.M;
-  c.A = cal.model.M.inverse();
-  c.bias_rad_s = cal.model.b_rad_s;
-  c.decomposition = decompose(cal.model.M);
-  c.accel = cal.accel;
+CalibrationSection calibration_section(const calib::RateTableResult& r) {
+  TriadEstimate e;
+  e.kind = SensorKind::kGyro;
+  e.M = r.model.M;
+  e.A = r.A;
+  e.bias_si = r.model.b_rad_s;
+  e.decomposition = r.decomposition;
+  e.sigma_decomposition.scale = r.sigma_decomposition.scale;
+  e.sigma_decomposition.axis_to_axis_rad = r.sigma_decomposition.axis_to_axis_rad;
+  e.sigma_decomposition.axis_to_frame_rad = r.sigma_decomposition.axis_to_frame_rad;
+  e.sigma_decomposition.rotation_vector_rad = r.sigma_decomposition.rotation_vector_rad;
+  e.sigma_decomposition.phi_rad = r.sigma_decomposition.phi_rad;
+  e.check = r.check;
+  e.check.suspect = r.suspect;
+  e.notes = r.notes;
+  e.provenance.method = calib::method_name(r.method);
+  ImuCalibration cal;
+  cal.gyro = e;
+  CalibrationSection c = calibration_section(cal);
+  c.residuals = r.residuals;
+  c.chi2 = r.chi2;
+  c.dof = r.dof;
+  return c;
+}
+
+void add_segment_residuals_from_json(CalibrationSection& c, const io::Json& j, const std::string& file) {
   const io::JsonFields f(j, file, "");
-  if (f.has("sigma_decomposition")) {
-    const io::JsonFields s(f.child("sigma_decomposition"), file, "sigma_decomposition");
-    calib::DecompositionSigma sd;
-    sd.scale = s.vector3("scale");
-    const io::JsonFields aa(s.child("axis_to_axis_deg"), file, "sigma_decomposition.axis_to_axis_deg");
-    sd.axis_to_axis_rad = Eigen::Vector3d(aa.number("xy"), aa.number("xz"), aa.number("yz")) * units::kRadPerDeg;
-    const io::JsonFields af(s.child("axis_to_frame_deg"), file, "sigma_decomposition.axis_to_frame_deg");
-    sd.axis_to_frame_rad = Eigen::Vector3d(af.number("x"), af.number("y"), af.number("z")) * units::kRadPerDeg;
-    c.sigma = sd;
-  }
   if (f.has("segments")) {
     const io::Json& segs = f.child("segments");
+    if (!segs.is_array()) f.fail("segments", "expected an array");
     for (std::size_t k = 0; k < segs.size(); ++k) {
       const std::string where = "segments[" + std::to_string(k) + "]";
       const io::JsonFields s(segs[k], file, where);
@@ -402,21 +461,12 @@ CalibrationSection calibration_section_from_json(const io::Json& j, const std::s
       r.label = s.string_or("label", "");
       r.residual_rad_s = s.vector3("residual_dps") * units::kRadPerDeg;
       r.sigma_rad_s = s.vector3("sigma_dps") * units::kRadPerDeg;
-      r.used = !s.has("used") || segs[k]["used"].get<bool>();
+      r.used = !s.has("used") || !segs[k]["used"].is_boolean() || segs[k]["used"].get<bool>();
       c.residuals.push_back(r);
     }
   }
   if (f.has("chi2") && j["chi2"].is_array()) c.chi2 = f.vector3("chi2");  // per axis; rigid writes one number
-  if (j.contains("residual_check") && j["residual_check"].is_object() && j["residual_check"].contains("summary") &&
-      j["residual_check"]["summary"].is_string()) {
-    c.check_summary = j["residual_check"]["summary"].get<std::string>();
-  }
   c.dof = static_cast<int>(f.number_or("dof", 0));
-  c.suspect = j.contains("suspect") && j["suspect"].is_boolean() && j["suspect"].get<bool>();
-  if (j.contains("notes") && j["notes"].is_array()) {
-    for (const auto& n : j["notes"]) c.notes.push_back(n.is_string() ? n.get<std::string>() : n.dump());
-  }
-  return c;
 }
 
 BudgetSection budget_section(const design::MountBudget& m) {

@@ -46,3 +46,21 @@ add_test(NAME cli.export.consumers_parse_back
   COMMAND /usr/bin/python3 ${IMUALIGN_SOURCE}/tests/cli/scripts/consumers_parse_back.py $<TARGET_FILE:imualign_cli>
           ${IMUALIGN_SOURCE} ${CLI_WORK}/consumers_parse_back "${IMUALIGN_OPENCV_READER}")
 set_tests_properties(cli.export.consumers_parse_back PROPERTIES LABELS cli FAIL_REGULAR_EXPRESSION "FAIL ")
+
+# imualign report takes every method's file (issue 11 item 3): gyro-only and two-sensor.
+function(consumers_report_test tag args has lacks)
+  string(REPLACE ";" "@@" a "${args}")
+  string(REPLACE ";" "@@" h "${has}")
+  string(REPLACE ";" "@@" l "${lacks}")
+  add_test(NAME cli.report.consumers_${tag}
+    COMMAND ${CMAKE_COMMAND} "-DEXE=$<TARGET_FILE:imualign_cli>" -DWORKDIR=${CLI_WORK} -DOUT=report_consumers_${tag}.html
+      "-DARGS=report@@${a}@@--out@@report_consumers_${tag}.html" "-DHTML_HAS=${h}" "-DHTML_LACKS=${l}"
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/scripts/report_has.cmake)
+  set_tests_properties(cli.report.consumers_${tag} PROPERTIES LABELS cli)
+endfunction()
+consumers_report_test(gyro_only "--calibration;${cons_v1};--axis-to-frame-limit-deg;0.9"
+  "id=\"gyro\";id=\"misalignment-plot\";id=\"decomposition\";Calibration (least-squares);accelerometer: not in this file;exceeds"
+  "id=\"accelerometer\";id=\"accel-decomposition\"")
+consumers_report_test(two_sensors "--calibration;${cons_v2};--accel-axis-to-frame-limit-deg;5"
+  "id=\"gyro\";id=\"accelerometer\";id=\"accel-misalignment-plot\";id=\"accel-decomposition\";M_accel (dimensionless);b, m/s^2"
+  "accelerometer: not in this file;exceeds")

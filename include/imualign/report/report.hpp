@@ -3,8 +3,9 @@
 // scripts, no external files, no network) and tables with units.
 //  - Allan deviation, log-log, per channel: points with their confidence bounds, the fitted
 //    IEEE 952 model and the asymptote of each fitted term (Q, N, B, K, R).
-//  - Calibration: residual of every segment with its 1-sigma, M / A / bias, the decomposed
-//    misalignment with 1-sigma against the datasheet limits when given.
+//  - Calibration (any method: gyro, accelerometer or both, from an ImuCalibration): per
+//    triad M / A / bias, the residual check, the decomposed misalignment with 1-sigma
+//    against the datasheet limits when given; K_ga; the rate table's per-segment residuals.
 //  - Budget: Monte Carlo histogram of the installed misalignment with percentiles.
 //  - Inputs: path and SHA-256 of every file that went into the report.
 // Every section is optional; the report says which are missing.
@@ -17,6 +18,7 @@
 
 #include "imualign/calib/rate_table.hpp"
 #include "imualign/core/decomposition.hpp"
+#include "imualign/core/estimate.hpp"
 #include "imualign/design/mount_budget.hpp"
 #include "imualign/io/calibration_file.hpp"
 #include "imualign/io/json.hpp"
@@ -45,20 +47,32 @@ struct AllanChannel {
   std::optional<NoiseTermValues> terms;
 };
 
-struct CalibrationSection {
+// One sensor triad of a calibration (any method): M, A, bias, the decomposition with its
+// 1-sigma when the file has it, the residual check and the notes.
+struct TriadSection {
+  SensorKind kind = SensorKind::kGyro;
   std::string method;
   Eigen::Matrix3d M = Eigen::Matrix3d::Identity();
   Eigen::Matrix3d A = Eigen::Matrix3d::Identity();
-  Eigen::Vector3d bias_rad_s = Eigen::Vector3d::Zero();
+  Eigen::Vector3d bias_si = Eigen::Vector3d::Zero();  // rad/s or m/s^2
   MisalignmentDecomposition decomposition;
-  std::optional<calib::DecompositionSigma> sigma;
-  std::vector<calib::SegmentResidual> residuals;
-  Eigen::Vector3d chi2 = Eigen::Vector3d::Zero();
-  int dof = 0;
+  std::optional<DecompositionSigma> sigma;
+  double condition_number = 0.0;
   bool suspect = false;
   std::string check_summary;  // the residual check in words (docs/trust.md); empty in files without one
   std::vector<std::string> notes;
-  std::optional<io::AccelModel> accel;
+};
+
+// The calibration of an IMU: gyro and/or accelerometer, the g-sensitivity, and the
+// rate-table extras (per-segment residuals) when the file has them.
+struct CalibrationSection {
+  std::string frame = "global";
+  std::optional<TriadSection> gyro;
+  std::optional<TriadSection> accel;
+  std::optional<Eigen::Matrix3d> K_ga_rad_s_per_m_s2;
+  std::vector<calib::SegmentResidual> residuals;  // rate-table methods only
+  Eigen::Vector3d chi2 = Eigen::Vector3d::Zero();
+  int dof = 0;
 };
 
 struct BudgetSection {
@@ -74,8 +88,10 @@ struct BudgetSection {
 
 // Datasheet limits the decomposed misalignment is compared with (absent: not compared).
 struct DatasheetLimits {
-  std::optional<double> axis_to_frame_rad;
+  std::optional<double> axis_to_frame_rad;  // gyro
   std::optional<double> axis_to_axis_rad;
+  std::optional<double> accel_axis_to_frame_rad;
+  std::optional<double> accel_axis_to_axis_rad;
 };
 
 struct ReportData {
@@ -90,9 +106,14 @@ struct ReportData {
 // The HTML text. Throws std::invalid_argument on inconsistent data (array lengths).
 std::string render_html(const ReportData& data);
 
-// Sections from the library's results and from the files the CLI writes.
+// Sections from the library's results and from the files the CLI writes. Every method's
+// calibration reaches the report as an ImuCalibration (throws std::invalid_argument when it
+// holds neither sensor); the rate-table result adds its per-segment residuals.
+CalibrationSection calibration_section(const ImuCalibration& calibration);
 CalibrationSection calibration_section(const calib::RateTableResult& result);
-CalibrationSection calibration_section_from_json(const io::Json& calibration, const std::string& file);
+// The per-segment residuals, chi2 and dof a rate-table calibration file holds ("segments",
+// "chi2", "dof"); nothing for files without them.
+void add_segment_residuals_from_json(CalibrationSection& section, const io::Json& calibration, const std::string& file);
 BudgetSection budget_section(const design::MountBudget& budget);
 BudgetSection budget_section_from_json(const io::Json& budget, const std::string& file);
 // Gyro channels of `imualign allan --json` ("imualign-allan" version 1, display or --si

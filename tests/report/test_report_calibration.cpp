@@ -1,0 +1,124 @@
+// The report's calibration section from every method's file (an ImuCalibration): gyro
+// only, accelerometer only, both with K_ga; the decomposition against the datasheet limits
+// checked against angles put into M by construction; the residual check and notes.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <cstdio>
+#include <string>
+
+#include "imualign/core/decomposition.hpp"
+#include "imualign/core/units.hpp"
+#include "imualign/report/report.hpp"
+
+using namespace imualign;
+using ::testing::HasSubstr;
+using ::testing::Not;
+
+namespace {
+
+TriadEstimate triad(SensorKind kind, const Eigen::Matrix3d& M, const std::string& method) {
+  TriadEstimate e;
+  e.kind = kind;
+  e.M = M;
+  e.A = M.inverse();
+  e.decomposition = decompose(M);
+  e.provenance.method = method;
+  return e;
+}
+
+// The text of the element with id="<id>" up to its closing tag.
+std::string element(const std::string& html, const std::string& id, const std::string& close) {
+  const auto at = html.find("id=\"" + id + "\"");
+  if (at == std::string::npos) return "";
+  return html.substr(at, html.find(close, at) - at);
+}
+
+int count(const std::string& text, const std::string& what) {
+  int n = 0;
+  for (auto p = text.find(what); p != std::string::npos; p = text.find(what, p + 1)) ++n;
+  return n;
+}
+
+// A frame rotated 0.5 deg about z: axis-to-frame x and y are 0.5 deg, z is 0 (E-number of
+// docs/math.md: the decomposition's axis-to-frame angle is each sensitive axis' angle to
+// its global axis), axis-to-axis 0.
+const double kTiltDeg = 0.5;
+Eigen::Matrix3d rotated_about_z() { return rotation_from_vector(Eigen::Vector3d(0, 0, units::deg_to_rad(kTiltDeg))); }
+
+}  // namespace
+
+TEST(ReportCalibration, EveryShapeOfCalibrationHasItsSectionsAndNoOther) {
+  const TriadEstimate g = triad(SensorKind::kGyro, rotated_about_z(), "angle");
+  const TriadEstimate a = triad(SensorKind::kAccelerometer, rotated_about_z(), "field");
+  GSensitivity k;
+  k.K_ga_rad_s_per_m_s2 = Eigen::Matrix3d::Identity() * units::deg_to_rad(1.0) / units::kSecondsPerHour;  // 1 deg/h per m/s^2
+  for (int shape = 0; shape < 3; ++shape) {
+    ImuCalibration cal;
+    cal.frame = "body";
+    if (shape != 1) cal.gyro = g;
+    if (shape != 0) cal.accel = a;
+    if (shape == 2) cal.gyro_g_sensitivity = k;
+    report::ReportData d;
+    d.calibration = report::calibration_section(cal);
+    const std::string html = report::render_html(d);
+    SCOPED_TRACE(shape);
+    EXPECT_THAT(html, HasSubstr("frame 'body'"));
+    EXPECT_EQ(html.find("id=\"gyro\"") != std::string::npos, shape != 1);
+    EXPECT_EQ(html.find("id=\"misalignment-plot\"") != std::string::npos, shape != 1);
+    EXPECT_EQ(html.find("id=\"accelerometer\"") != std::string::npos, shape != 0);
+    EXPECT_EQ(html.find("id=\"accel-misalignment-plot\"") != std::string::npos, shape != 0);
+    EXPECT_EQ(html.find("id=\"accel-decomposition\"") != std::string::npos, shape != 0);
+    EXPECT_EQ(html.find("id=\"g-sensitivity\"") != std::string::npos, shape == 2);
+    EXPECT_THAT(html, Not(HasSubstr("id=\"residual-plot\"")));  // not a rate-table result
+    if (shape == 2) {
+      EXPECT_THAT(html, HasSubstr("Calibration (angle, field)"));
+      EXPECT_THAT(element(html, "g-sensitivity", "</table>"), HasSubstr("<td>1</td>"));
+    }
+  }
+  EXPECT_THROW(report::calibration_section(ImuCalibration{}), std::invalid_argument);
+}
+
+TEST(ReportCalibration, DecompositionAgainstSeparateGyroAndAccelerometerLimits) {
+  ImuCalibration cal;
+  cal.gyro = triad(SensorKind::kGyro, rotated_about_z(), "least-squares");
+  cal.accel = triad(SensorKind::kAccelerometer, rotated_about_z(), "ferraris");
+  report::ReportData d;
+  d.calibration = report::calibration_section(cal);
+  d.limits.axis_to_frame_rad = units::deg_to_rad(1.0);         // gyro: 0.5 deg is within
+  d.limits.accel_axis_to_frame_rad = units::deg_to_rad(0.3);   // accelerometer: x and y exceed, z within
+  const std::string html = report::render_html(d);
+  const std::string gyro = element(html, "decomposition", "</table>");
+  const std::string accel = element(html, "accel-decomposition", "</table>");
+  ASSERT_FALSE(gyro.empty());
+  ASSERT_FALSE(accel.empty());
+  EXPECT_EQ(count(gyro, "exceeds"), 0);
+  EXPECT_EQ(count(gyro, ">within<"), 3);
+  EXPECT_EQ(count(accel, "exceeds"), 2);
+  EXPECT_EQ(count(accel, ">within<"), 1);
+  char want[32];
+  std::snprintf(want, sizeof want, "<td>%.5g</td>", kTiltDeg);
+  EXPECT_THAT(accel, HasSubstr(want));  // the angle built into M, read back by the decomposition
+  EXPECT_THAT(accel, HasSubstr("accelerometer misalignment"));
+}
+
+TEST(ReportCalibration, ResidualCheckSigmasAndNotesOfEachTriad) {
+  ImuCalibration cal;
+  cal.accel = triad(SensorKind::kAccelerometer, Eigen::Matrix3d::Identity(), "field");
+  cal.accel->check.suspect = true;
+  cal.accel->check.summary = "chi2 41.2 on 12 dof, p = 3e-5 < 0.001: SUSPECT";
+  cal.accel->notes = {"<script>alert(1)</script> pose 3 dropped"};
+  cal.accel->sigma_decomposition.axis_to_frame_rad = Eigen::Vector3d::Constant(units::deg_to_rad(0.01));
+  report::ReportData d;
+  d.calibration = report::calibration_section(cal);
+  const std::string html = report::render_html(d);
+  EXPECT_THAT(html, HasSubstr("<p class=\"fail\">chi2 41.2 on 12 dof, p = 3e-5 &lt; 0.001: SUSPECT</p>"));
+  EXPECT_THAT(html, HasSubstr("&lt;script&gt;alert(1)&lt;/script&gt; pose 3 dropped"));
+  EXPECT_THAT(html, Not(HasSubstr("<script>")));
+  EXPECT_THAT(element(html, "accel-decomposition", "</table>"), HasSubstr("<td>0.01</td>"));  // its 1-sigma
+  // Without sigmas the table says so instead of claiming zero uncertainty.
+  cal.accel->sigma_decomposition = DecompositionSigma{};
+  d.calibration = report::calibration_section(cal);
+  EXPECT_THAT(element(report::render_html(d), "accel-decomposition", "</table>"), HasSubstr("<td>n/a</td>"));
+}
