@@ -17,7 +17,7 @@ imualign_cli_test(NAME allan.csv_header
   DEPENDS allan.make_static_log)
 imualign_cli_test(NAME allan.kalibr
   ARGS allan --in allan_static.csv --quiet --out allan_k.csv --kalibr -
-  STDOUT "update_rate: 100 .*gyroscope_noise_density: 8\\.[0-9]+e-05  # rad/s/sqrt\\(Hz\\)"
+  STDOUT "update_rate: 100\\.0  # Hz.*gyroscope_noise_density: 8\\.[0-9]+e-05  # rad/s/sqrt\\(Hz\\)"
   DEPENDS allan.make_static_log)
 imualign_cli_test(NAME allan.too_short_for_tau
   ARGS allan --in allan_static.csv --taus 1,1000 --quiet --out allan_short.csv
