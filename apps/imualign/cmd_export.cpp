@@ -2,6 +2,7 @@
 // formats other tools read: C header (firmware), OpenVINS kalibr_imu_chain.yaml, Kalibr
 // imu.yaml, imu_tk .calib files, imucal JSON. Parse flags, read, write with an io writer.
 #include <cstdio>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -90,13 +91,19 @@ int run_export(const ExportFlags& f) {
                                                                     "calibration's matrices are not in this file"));
   } else if (f.format == "imu-tk") {
     if (f.out == "-") throw std::invalid_argument("imu-tk: --out PREFIX is required (writes PREFIX_gyro.calib and PREFIX_acc.calib)");
-    // Both texts first, then the files: nothing half-written when one triad cannot be written.
-    std::vector<std::pair<std::string, std::string>> files;
-    if (cal.gyro) files.emplace_back(f.out + "_gyro.calib", io::imu_tk_calib_text(io::imu_tk_triad(*cal.gyro)));
-    if (cal.accel) files.emplace_back(f.out + "_acc.calib", io::imu_tk_calib_text(io::imu_tk_triad(*cal.accel)));
-    for (const auto& [path, text] : files) {
-      io::write_file_atomic(path, text);
-      std::fprintf(stderr, "export: wrote %s\n", path.c_str());
+    // Both files written to their temporary names first, then renamed: nothing half-written
+    // when one triad cannot be written.
+    std::vector<std::pair<std::string, std::string>> texts;
+    if (cal.gyro) texts.emplace_back(f.out + "_gyro.calib", io::imu_tk_calib_text(io::imu_tk_triad(*cal.gyro)));
+    if (cal.accel) texts.emplace_back(f.out + "_acc.calib", io::imu_tk_calib_text(io::imu_tk_triad(*cal.accel)));
+    std::vector<std::unique_ptr<io::AtomicFile>> files;
+    for (const auto& [path, text] : texts) {
+      files.push_back(std::make_unique<io::AtomicFile>(path));
+      files.back()->write(text);
+    }
+    for (auto& file : files) {
+      file->commit();
+      std::fprintf(stderr, "export: wrote %s\n", file->path().c_str());
     }
   } else if (f.format == "imucal") {
     io::ImucalOptions o;
