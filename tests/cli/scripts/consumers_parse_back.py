@@ -72,6 +72,18 @@ check(all(v > 0 for v in noise.values()), f"allan resolves the four noise terms 
 raw_w = np.array([0.5, -0.25, 0.125])  # rad/s
 raw_a = np.array([0.3, -0.2, 9.7])     # m/s^2
 
+# `imualign apply` on a gyro log holding raw_w: what every consumer's correction must give
+# (gyro-only file; the two-sensor apply is the integrator's merge of issue 11 item 3).
+with open(os.path.join(WORK, "consumers_apply_in.csv"), "w") as f:
+    f.write("t_s,gyro_x_dps,gyro_y_dps,gyro_z_dps\n")
+    f.write("0.0,%.15f,%.15f,%.15f\n" % tuple(np.degrees(raw_w)))
+run("apply", "--calibration", os.path.join(SRC, "tests", "runtime", "data", "cal_v1.json"), "--in", "consumers_apply_in.csv",
+    "--out", "consumers_apply_out.csv")
+rows = [l for l in open(os.path.join(WORK, "consumers_apply_out.csv")) if l.strip() and not l.startswith("#") and not l.startswith("t")]
+applied_w = np.radians([float(x) for x in rows[0].split(",")[1:4]])
+# apply writes 9 decimals of deg/s: the consumers agree to that.
+APPLY_TOL = np.radians(1e-9)
+
 for name in ("cal_v1.json", "cal_v2_imu.json"):
     path = os.path.join(SRC, "tests", "runtime", "data", name)
     cal = json.load(open(path))
@@ -94,6 +106,8 @@ for name in ("cal_v1.json", "cal_v2_imu.json"):
     # OpenVINS "kalibr" model: w_I = R_GYROtoIMU Dw (w_m - b); our A (w - b) is in the global frame = R^T w_I.
     w_I = np.array(y["R_IMUtoGYRO"]).T @ np.linalg.inv(np.array(y["Tw"])) @ (raw_w - b_g)
     check(close(R.T @ w_I, ours_w, 1e-15), "openvins: OpenVINS's gyro correction equals A (w - b)")
+    if not acc:
+        check(close(R.T @ w_I, applied_w, APPLY_TOL), "openvins: OpenVINS's gyro correction equals imualign apply")
     check(all(y[k] == v for k, v in noise.items()), "openvins/PyYAML: the four noise keys equal the allan JSON's values")
     check(y["update_rate"] == fs and y["rostopic"] == "/imu/data" and y["model"] == "kalibr", "openvins/PyYAML: rate, topic, model")
     if OPENCV:
@@ -134,6 +148,8 @@ for name in ("cal_v1.json", "cal_v2_imu.json"):
         T, K, B = v[:9].reshape(3, 3), v[9:18].reshape(3, 3), v[18:]
         check(close(T @ K, A, 4e-16) and close(B, b, 0), f"imu-tk {triad}: T K = A, B = b")
         check(close(T @ K @ (raw - B), ours if triad == "gyro" else ours_a, 1e-14), f"imu-tk {triad}: X' = T K (X - B) equals A (X - b)")
+        if triad == "gyro" and not acc:
+            check(close(T @ K @ (raw - B), applied_w, APPLY_TOL), "imu-tk gyro: imu_tk's correction equals imualign apply")
 
     # imucal: json, imucal's own formulas, gyro in deg/s.
     run("export", "--calibration", path, "--format", "imucal", "--out", "consumers_imucal.json")
@@ -148,6 +164,8 @@ for name in ("cal_v1.json", "cal_v2_imu.json"):
         acc_c = raw_a
     gyr_c = np.linalg.inv(m["R_g"]) @ np.linalg.inv(m["K_g"]) @ (np.degrees(raw_w) - np.array(m["K_ga"]) @ acc_c - np.array(m["b_g"]))
     check(close(np.radians(gyr_c), ours_w, 1e-14), "imucal: imucal's gyro correction equals A_g (w - b_g)")
+    if not acc:
+        check(close(np.radians(gyr_c), applied_w, APPLY_TOL), "imucal: imucal's gyro correction equals imualign apply")
 
     # C header: the macros hold A and b exactly (17 digits).
     run("export", "--calibration", path, "--format", "c-header", "--name", "fw", "--out", "consumers_fw.h")
@@ -159,6 +177,9 @@ for name in ("cal_v1.json", "cal_v2_imu.json"):
 
     check(close(macro("FW_GYRO_A").reshape(3, 3), A_g, 1e-15), "c-header: FW_GYRO_A = A_gyro")
     check(close(np.radians(macro("FW_GYRO_BIAS_DPS")), b_g, 1e-18), "c-header: FW_GYRO_BIAS_DPS = b_gyro")
+    if not acc:
+        fw = macro("FW_GYRO_A").reshape(3, 3) @ (np.degrees(raw_w) - macro("FW_GYRO_BIAS_DPS"))
+        check(close(np.radians(fw), applied_w, APPLY_TOL), "c-header: A (w - b) from the header equals imualign apply")
     check(("#define FW_HAS_ACCEL 1" in h) == bool(acc), "c-header: FW_HAS_ACCEL")
     if acc:
         check(close(macro("FW_ACCEL_A").reshape(3, 3), A_a, 1e-15) and close(macro("FW_ACCEL_BIAS_M_S2"), b_a, 0), "c-header: accelerometer A, b")
