@@ -126,6 +126,18 @@ std::string allan_section(const std::vector<AllanChannel>& channels) {
 
 // ---- Calibration ---------------------------------------------------------------------
 
+// The verdict of |value| against a limit, using its 1-sigma when known: "exceeds" only when
+// |value| - sigma is over the limit, "within" only when |value| + sigma is under it,
+// "inconclusive" in between (issue 14: within one sigma of a limit is not a verdict).
+// Without a sigma the value is compared as it is.
+std::string verdict_html(double value, double sigma, const std::optional<double>& limit) {
+  if (!limit) return "-";
+  const double s = std::isfinite(sigma) ? sigma : 0.0;
+  if (value - s > *limit) return "<span class=\"fail\">exceeds</span>";
+  if (value + s <= *limit) return "<span class=\"pass\">within</span>";
+  return "<span class=\"note\">inconclusive (within 1-sigma of the limit)</span>";
+}
+
 // The decomposition of one triad's M against the datasheet limits, as a bar plot and a
 // table. `id` prefixes the element ids ("" for the gyro: misalignment-plot, decomposition).
 std::string decomposition_html(const TriadSection& t, const std::optional<double>& axis_to_frame_limit_rad,
@@ -163,7 +175,7 @@ std::string decomposition_html(const TriadSection& t, const std::optional<double
   for (std::size_t k = 0; k < rows.size(); ++k) {
     const Row& r = rows[k];
     const double x = static_cast<double>(k);
-    const bool over = r.limit_deg && std::abs(r.value_deg) > *r.limit_deg;
+    const bool over = r.limit_deg && std::abs(r.value_deg) - (std::isfinite(r.sigma_deg) ? r.sigma_deg : 0.0) > *r.limit_deg;
     plot.bar(x - 0.3, x + 0.3, 0.0, std::abs(r.value_deg), over ? "#d62728" : (k < 3 ? "#4c72b0" : "#8172b2"), "misalignment-bar");
     if (std::isfinite(r.sigma_deg)) {
       plot.error_bars({x}, {std::abs(r.value_deg) - r.sigma_deg}, {std::abs(r.value_deg) + r.sigma_deg}, "#222", "errorbars");
@@ -187,11 +199,7 @@ std::string decomposition_html(const TriadSection& t, const std::optional<double
   for (const Row& r : rows) {
     o << "<tr><td class=\"l\">" << r.name << "</td><td>" << fmt(r.value_deg, 5) << "</td><td>" << fmt(r.sigma_deg, 3)
       << "</td><td>" << (r.limit_deg ? fmt(*r.limit_deg) : "-") << "</td><td>";
-    if (r.limit_deg) {
-      o << (std::abs(r.value_deg) <= *r.limit_deg ? "<span class=\"pass\">within</span>" : "<span class=\"fail\">exceeds</span>");
-    } else {
-      o << "-";
-    }
+    o << verdict_html(std::abs(r.value_deg), r.sigma_deg, r.limit_deg);
     o << "</td></tr>\n";
   }
   for (int i = 0; i < 3; ++i) {

@@ -122,3 +122,24 @@ TEST(ReportCalibration, ResidualCheckSigmasAndNotesOfEachTriad) {
   d.calibration = report::calibration_section(cal);
   EXPECT_THAT(element(report::render_html(d), "accel-decomposition", "</table>"), HasSubstr("<td>n/a</td>"));
 }
+
+TEST(ReportCalibration, VerdictUsesTheOneSigmaInconclusiveNearTheLimit) {
+  // axis-to-frame x = y = 0.5 deg by construction; 1-sigma 0.05 deg.
+  ImuCalibration cal;
+  cal.gyro = triad(SensorKind::kGyro, rotated_about_z(), "angle");
+  cal.gyro->sigma_decomposition.axis_to_frame_rad = Eigen::Vector3d::Constant(units::deg_to_rad(0.05));
+  report::ReportData d;
+  d.calibration = report::calibration_section(cal);
+  struct Case {
+    double limit_deg;
+    int exceeds, inconclusive, within;  // of the three axis-to-frame rows
+  };
+  for (const Case c : {Case{0.4, 2, 0, 1}, Case{0.47, 0, 2, 1}, Case{0.52, 0, 2, 1}, Case{0.6, 0, 0, 3}}) {
+    SCOPED_TRACE(c.limit_deg);
+    d.limits.axis_to_frame_rad = units::deg_to_rad(c.limit_deg);
+    const std::string table = element(report::render_html(d), "decomposition", "</table>");
+    EXPECT_EQ(count(table, "exceeds"), c.exceeds);
+    EXPECT_EQ(count(table, "inconclusive"), c.inconclusive);
+    EXPECT_EQ(count(table, ">within<"), c.within);
+  }
+}
