@@ -4,10 +4,12 @@
 #include <cfloat>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <sstream>
 #include <stdexcept>
 
 #include "imualign/core/units.hpp"
+#include "export_number.hpp"
 
 namespace imualign::io {
 namespace {
@@ -26,17 +28,17 @@ class Literals {
 
   std::string number(double v, const std::string& what) const {
     if (!std::isfinite(v)) throw std::invalid_argument("c-header: " + what + " is not finite; nothing written");
-    char buf[48];
+    std::string s;
     if (float_) {
       if (std::abs(v) > static_cast<double>(FLT_MAX)) {
         throw std::invalid_argument("c-header: " + what + " = " + std::to_string(v) + " is outside the float range; use --c-type double");
       }
-      std::snprintf(buf, sizeof buf, "%.9g", static_cast<double>(static_cast<float>(v)));
+      // The shortest text that reads back to the float nearest v (at most 9 digits).
+      s = detail::shortest_round_trip(static_cast<double>(static_cast<float>(v)), true);
     } else {
-      std::snprintf(buf, sizeof buf, "%.17g", v);
+      s = detail::shortest_round_trip(v);
     }
-    std::string s = buf;
-    if (s.find_first_of(".eE") == std::string::npos) s += ".0";
+    s = detail::with_decimal_point(s);
     return float_ ? s + "f" : s;
   }
   std::string matrix(const Eigen::Matrix3d& m, const std::string& what) const {

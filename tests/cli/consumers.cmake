@@ -7,13 +7,13 @@ set(cons_v2 ${IMUALIGN_SOURCE}/tests/runtime/data/cal_v2_imu.json)
 set(cons_cat ${IMUALIGN_SOURCE}/tests/cli/catalogue)
 imualign_cli_test(NAME export.help ARGS export --help STDOUT "c-header.*openvins.*kalibr.*imu-tk.*imucal.*Examples")
 imualign_cli_test(NAME export.c_header ARGS export --calibration ${cons_v1} --format c-header --name fw_gyro
-  STDOUT "#define FW_GYRO_HAS_GYRO 1.*#define FW_GYRO_HAS_ACCEL 0.*#define FW_GYRO_GYRO_A \\{\\{0\\.99840028461507135, .*#define FW_GYRO_GYRO_BIAS_DPS \\{0\\.20278417916791311, .*#define FW_GYRO_IMU_CALIBRATION_D")
+  STDOUT "#define FW_GYRO_HAS_GYRO 1.*#define FW_GYRO_HAS_ACCEL 0.*#define FW_GYRO_GYRO_A \\{\\{0\\.9984002846150714, .*#define FW_GYRO_GYRO_BIAS_DPS \\{0\\.2027841791679131, .*#define FW_GYRO_IMU_CALIBRATION_D")
 imualign_cli_test(NAME export.c_header_rad_s_float ARGS export --calibration ${cons_v1} --format c-header --unit rad_s --c-type float
   STDOUT "#define IMUALIGN_IMU_GYRO_BIAS_RAD_S \\{0\\.0035[0-9]*f.*IMUALIGN_IMU_K_GA_RAD_S_PER_M_S2.*#define IMUALIGN_IMU_IMU_CALIBRATION_F")
 imualign_cli_test(NAME export.c_header_two_sensors ARGS export --calibration ${cons_v2} --format c-header --name imu
-  STDOUT "#define IMU_HAS_ACCEL 1.*#define IMU_ACCEL_BIAS_M_S2 \\{0\\.051999999999999998, -0\\.031, 0\\.11799999999999999\\}")
+  STDOUT "#define IMU_HAS_ACCEL 1.*#define IMU_ACCEL_BIAS_M_S2 \\{0\\.052, -0\\.031, 0\\.118\\}")
 imualign_cli_test(NAME export.openvins ARGS export --calibration ${cons_v2} --format openvins --noise ${cons_cat}/consumers_allan_imu.json
-  --update-rate-hz 500 STDOUT "^%YAML 1\\.0\n---\n.*accelerometer_noise_density: 0\\.002 .*gyroscope_random_walk: 1\\.9999999999999999e-06 .*update_rate: 500\\.0.*model: \"kalibr\".*Tw:.*R_IMUtoGYRO:.*Ta:.*R_IMUtoACC:.*Tg:")
+  --update-rate-hz 500 STDOUT "^%YAML 1\\.0\n---\n.*accelerometer_noise_density: 0\\.002 .*gyroscope_random_walk: 2\\.0e-06 .*update_rate: 500\\.0.*model: \"kalibr\".*Tw:.*R_IMUtoGYRO:.*Ta:.*R_IMUtoACC:.*Tg:")
 imualign_cli_test(NAME export.openvins_needs_noise ARGS export --calibration ${cons_v1} --format openvins --out ov_none.yaml
   EXIT 1 STDERR "--noise allan.json is required: OpenVINS refuses" MUST_NOT_EXIST ov_none.yaml)
 imualign_cli_test(NAME export.kalibr ARGS export --calibration ${cons_v1} --format kalibr --noise ${cons_cat}/consumers_allan_imu.json

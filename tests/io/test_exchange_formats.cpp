@@ -247,6 +247,13 @@ TEST(ExchangeFormats, KalibrImuYamlRoundTripAndOneWriterOfTheKeys) {
   f.accelerometer_noise_density_m_s2_rthz = k.accelerometer_noise_density;
   f.accelerometer_random_walk_m_s3_rthz = k.accelerometer_random_walk;
   EXPECT_THAT(io::imu_chain_yaml(io::ImuIntrinsics{}, f), HasSubstr(keys));
+  // Shortest round-trip text, always with a '.' in the mantissa (PyYAML reads "2e-06" as a string).
+  k.gyroscope_random_walk = 2e-6;
+  k.accelerometer_random_walk = 3.0;
+  const std::string short_text = io::kalibr_imu_yaml(k);
+  EXPECT_THAT(short_text, HasSubstr("gyroscope_random_walk: 2.0e-06  #"));
+  EXPECT_THAT(short_text, HasSubstr("accelerometer_random_walk: 3.0  #"));
+  EXPECT_THAT(short_text, HasSubstr("accelerometer_noise_density: 0.00186  #"));
   k.rostopic = "/imu\n#x";
   EXPECT_THROW(io::kalibr_imu_yaml(k), std::invalid_argument);
   k.rostopic = "/imu0";

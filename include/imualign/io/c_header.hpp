@@ -14,8 +14,8 @@
 //
 // Correction (docs/firmware.md): a_c = A_a (a - b_a);  w_c = A_g (w - b_g - K_ga a_c).
 // A sensor the calibration lacks is written as A = I, b = 0 with HAS_... 0 (the runtime
-// passes it through). Doubles are written with 17 significant digits (exact round trip),
-// floats with 9 (exact for every float).
+// passes it through). Every number is the shortest text that reads back exactly (a double:
+// at most 17 significant digits; a float: at most 9).
 #include <string>
 
 #include "imualign/core/estimate.hpp"

@@ -184,6 +184,12 @@ for name in ("cal_v1.json", "cal_v2_imu.json"):
     if acc:
         check(close(macro("FW_ACCEL_A").reshape(3, 3), A_a, 1e-15) and close(macro("FW_ACCEL_BIAS_M_S2"), b_a, 0), "c-header: accelerometer A, b")
 
+# Short values (2e-06 in the catalogue's allan JSON) stay YAML floats for PyYAML.
+run("export", "--calibration", os.path.join(SRC, "tests", "runtime", "data", "cal_v1.json"), "--format", "openvins", "--noise",
+    os.path.join(SRC, "tests", "cli", "catalogue", "consumers_allan_imu.json"), "--out", "consumers_short.yaml")
+y = yaml.safe_load(open(os.path.join(WORK, "consumers_short.yaml")))["imu0"]
+check(y["gyroscope_random_walk"] == 2e-6 and isinstance(y["gyroscope_random_walk"], float), "openvins/PyYAML: 2e-06 is read as a float")
+
 print("accelerometer-only files: version 3 of the calibration file (not readable before read_imu_calibration lands); "
       "covered by tests/io/test_exchange_formats.cpp")
 if failures:
