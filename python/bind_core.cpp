@@ -7,6 +7,7 @@
 #include "bindings.hpp"
 #include "imualign/calib/rate_table.hpp"
 #include "imualign/core/decomposition.hpp"
+#include "imualign/core/estimate.hpp"
 #include "imualign/core/residual_check.hpp"
 #include "imualign/core/sensor_model.hpp"
 #include "imualign/core/units.hpp"
@@ -80,13 +81,13 @@ void bind_core(py::module_& m) {
       .def_readwrite("rotation_vector_rad", &MisalignmentDecomposition::rotation_vector_rad)
       .def_readwrite("axis_to_frame_rad", &MisalignmentDecomposition::axis_to_frame_rad, "angle(u_i, e_i), rad")
       .def_readwrite("phi_rad", &MisalignmentDecomposition::phi_rad, "Psi_i on the diagonal, phi_ij off it, rad");
-  py::class_<calib::DecompositionSigma>(m, "DecompositionSigma", "1-sigma of the decomposed terms (rad, dimensionless scale)")
+  py::class_<DecompositionSigma>(m, "DecompositionSigma", "1-sigma of the decomposed terms (rad, dimensionless scale)")
       .def(py::init<>())
-      .def_readwrite("scale", &calib::DecompositionSigma::scale)
-      .def_readwrite("axis_to_axis_rad", &calib::DecompositionSigma::axis_to_axis_rad)
-      .def_readwrite("rotation_vector_rad", &calib::DecompositionSigma::rotation_vector_rad)
-      .def_readwrite("axis_to_frame_rad", &calib::DecompositionSigma::axis_to_frame_rad)
-      .def_readwrite("phi_rad", &calib::DecompositionSigma::phi_rad);
+      .def_readwrite("scale", &DecompositionSigma::scale)
+      .def_readwrite("axis_to_axis_rad", &DecompositionSigma::axis_to_axis_rad)
+      .def_readwrite("rotation_vector_rad", &DecompositionSigma::rotation_vector_rad)
+      .def_readwrite("axis_to_frame_rad", &DecompositionSigma::axis_to_frame_rad)
+      .def_readwrite("phi_rad", &DecompositionSigma::phi_rad);
   py::class_<ResidualCheck>(m, "ResidualCheck", "chi-squared of the residuals against the noise known before the fit")
       .def_readonly("tested", &ResidualCheck::tested)
       .def_readonly("chi2", &ResidualCheck::chi2)
@@ -100,12 +101,64 @@ void bind_core(py::module_& m) {
   m.def("rotation_from_vector", &rotation_from_vector, py::arg("rotation_vector_rad"));
   m.def("vector_from_rotation", &vector_from_rotation, py::arg("R"));
 
-  // Calibration files.
+  // The one estimate type of every calibration method (core/estimate.hpp).
+  py::enum_<SensorKind>(m, "TriadKind").value("gyro", SensorKind::kGyro).value("accelerometer", SensorKind::kAccelerometer);
+  py::class_<InputDigest>(m, "InputDigest", "An input of a calibration: role, path and SHA-256")
+      .def(py::init<>())
+      .def_readwrite("role", &InputDigest::role)
+      .def_readwrite("path", &InputDigest::path)
+      .def_readwrite("sha256", &InputDigest::sha256);
+  py::class_<Provenance>(m, "Provenance", "Method, inputs with SHA-256, tool version")
+      .def(py::init<>())
+      .def_readwrite("method", &Provenance::method)
+      .def_readwrite("inputs", &Provenance::inputs)
+      .def_readwrite("tool_version", &Provenance::tool_version);
+  py::class_<TriadEstimate>(m, "TriadEstimate",
+                            "One sensor triad: measured = M actual + bias (SI: rad/s or m/s^2); A = M^-1; covariance of "
+                            "(M row-major, bias); sigmas; decomposition; condition number; residual check; notes; provenance")
+      .def(py::init<>())
+      .def_readwrite("kind", &TriadEstimate::kind)
+      .def_readwrite("M", &TriadEstimate::M)
+      .def_readwrite("bias_si", &TriadEstimate::bias_si)
+      .def_readwrite("A", &TriadEstimate::A)
+      .def_readwrite("covariance", &TriadEstimate::covariance)
+      .def_readwrite("sigma_M", &TriadEstimate::sigma_M)
+      .def_readwrite("sigma_bias_si", &TriadEstimate::sigma_bias_si)
+      .def_readwrite("sigma_A", &TriadEstimate::sigma_A)
+      .def_readwrite("decomposition", &TriadEstimate::decomposition)
+      .def_readwrite("sigma_decomposition", &TriadEstimate::sigma_decomposition)
+      .def_readwrite("condition_number", &TriadEstimate::condition_number)
+      .def_readwrite("check", &TriadEstimate::check)
+      .def_readwrite("notes", &TriadEstimate::notes)
+      .def_readwrite("provenance", &TriadEstimate::provenance)
+      .def("model", &TriadEstimate::model)
+      .def("correction", &TriadEstimate::correction);
+  m.def("complete_estimate", [](TriadEstimate e) { complete_estimate(e); return e; }, py::arg("estimate"),
+        "Fills A, sigmas and the decomposition from M, bias_si and covariance (returns a copy)");
+  py::class_<GSensitivity>(m, "GSensitivity", "Gyro response to specific force, rad/s per m/s^2, and its covariance")
+      .def(py::init<>())
+      .def_readwrite("K_ga_rad_s_per_m_s2", &GSensitivity::K_ga_rad_s_per_m_s2)
+      .def_readwrite("covariance", &GSensitivity::covariance)
+      .def_readwrite("provenance", &GSensitivity::provenance);
+  py::class_<ImuCalibration>(m, "ImuCalibration", "One IMU: optional gyro, accelerometer and g-sensitivity in one frame")
+      .def(py::init<>())
+      .def_readwrite("frame", &ImuCalibration::frame)
+      .def_readwrite("gyro", &ImuCalibration::gyro)
+      .def_readwrite("accel", &ImuCalibration::accel)
+      .def_readwrite("gyro_g_sensitivity", &ImuCalibration::gyro_g_sensitivity)
+      .def("suspect", &ImuCalibration::suspect);
+  m.def("read_imu_calibration", &io::read_imu_calibration, py::arg("path"), "Reads a calibration file (versions 1 to 3)");
+  m.def(
+      "write_imu_calibration",
+      [](const std::string& path, const ImuCalibration& c) { io::write_file_atomic(path, io::dump(io::imu_calibration_to_json(c))); },
+      py::arg("path"), py::arg("calibration"), "Writes a version-3 calibration file (atomically)");
+
+  // Calibration files (compatibility view: gyro model and accelerometer model).
   py::class_<io::AccelModel>(m, "AccelModel", "Accelerometer: a_measured = M a_global + b (b_m_s2 in m/s^2)")
       .def(py::init<>())
       .def_readwrite("M", &io::AccelModel::M)
       .def_readwrite("b_m_s2", &io::AccelModel::b_m_s2);
-  py::class_<io::CalibrationFile>(m, "CalibrationFile", "Contents of a calibration JSON (versions 1 and 2)")
+  py::class_<io::CalibrationFile>(m, "CalibrationFile", "Gyro and accelerometer models of a calibration file (versions 1 to 3)")
       .def(py::init<>())
       .def_readwrite("version", &io::CalibrationFile::version)
       .def_readwrite("method", &io::CalibrationFile::method)

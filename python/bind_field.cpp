@@ -77,23 +77,15 @@ void bind_field(py::module_& m) {
       .def_readonly("label", &PoseResidual::label)
       .def_readonly("residual_m_s2", &PoseResidual::residual_m_s2)
       .def_readonly("sigma_m_s2", &PoseResidual::sigma_m_s2);
-  py::class_<AccelCalibration>(m, "AccelCalibration", "a = M_a f + b_a (f true specific force); A_a = M_a^-1")
+  py::class_<AccelCalibration>(m, "AccelCalibration", "estimate: a = M f + b (m/s^2); plus the imu_tk form and the pose residuals")
       .def_readonly("method", &AccelCalibration::method)
-      .def_readonly("M_a", &AccelCalibration::M_a)
-      .def_readonly("b_a_m_s2", &AccelCalibration::b_a_m_s2)
-      .def_readonly("A_a", &AccelCalibration::A_a)
-      .def_readonly("decomposition", &AccelCalibration::decomposition)
-      .def_readonly("sigma_M", &AccelCalibration::sigma_M)
-      .def_readonly("sigma_b_m_s2", &AccelCalibration::sigma_b_m_s2)
-      .def_readonly("sigma_decomposition", &AccelCalibration::sigma_decomposition)
+      .def_readonly("estimate", &AccelCalibration::estimate)
+      .def_readonly("T", &AccelCalibration::T)
+      .def_readonly("K", &AccelCalibration::K)
       .def_readonly("residuals", &AccelCalibration::residuals)
       .def_readonly("chi2", &AccelCalibration::chi2)
       .def_readonly("dof", &AccelCalibration::dof)
-      .def_readonly("check", &AccelCalibration::check)
-      .def_readonly("condition_number", &AccelCalibration::condition_number)
-      .def_readonly("rms_norm_error_m_s2", &AccelCalibration::rms_norm_error_m_s2)
-      .def_readonly("notes", &AccelCalibration::notes)
-      .def("calibrate", &AccelCalibration::calibrate, py::arg("a_m_s2"));
+      .def_readonly("rms_norm_error_m_s2", &AccelCalibration::rms_norm_error_m_s2);
   m.def("calibrate_accel_static", &calibrate_accel_static, py::arg("poses"), py::arg("options") = AccelStaticOptions{},
         "Accelerometer from static poses: six-position or least squares on |f| = g");
 
@@ -106,18 +98,12 @@ void bind_field(py::module_& m) {
       .def_readwrite("max_condition", &FieldCalibrationOptions::max_condition)
       .def_readwrite("suspect_p_value", &FieldCalibrationOptions::suspect_p_value)
       .def_readwrite("model_error_rad", &FieldCalibrationOptions::model_error_rad, "gyro: unmodelled error accepted by the residual check");
-  py::class_<GyroFieldCalibration>(m, "GyroFieldCalibration", "G = M_g omega + b_g (rad/s), omega in the accelerometer frame")
-      .def_readonly("model", &GyroFieldCalibration::model)
-      .def_readonly("A", &GyroFieldCalibration::A)
-      .def_readonly("decomposition", &GyroFieldCalibration::decomposition)
-      .def_readonly("sigma_M", &GyroFieldCalibration::sigma_M)
-      .def_readonly("sigma_b_rad_s", &GyroFieldCalibration::sigma_b_rad_s)
-      .def_readonly("sigma_decomposition", &GyroFieldCalibration::sigma_decomposition)
+  py::class_<GyroFieldCalibration>(m, "GyroFieldCalibration", "estimate: G = M omega + b (rad/s), omega in the accelerometer frame")
+      .def_readonly("estimate", &GyroFieldCalibration::estimate)
+      .def_readonly("T", &GyroFieldCalibration::T)
+      .def_readonly("K", &GyroFieldCalibration::K)
       .def_readonly("residual_rms", &GyroFieldCalibration::residual_rms)
-      .def_readonly("moves", &GyroFieldCalibration::moves)
-      .def_readonly("check", &GyroFieldCalibration::check)
-      .def_readonly("condition_number", &GyroFieldCalibration::condition_number)
-      .def_readonly("notes", &GyroFieldCalibration::notes);
+      .def_readonly("moves", &GyroFieldCalibration::moves);
   py::class_<FieldMetrics>(m, "FieldMetrics")
       .def_readonly("rms_norm_error_m_s2", &FieldMetrics::rms_norm_error_m_s2)
       .def_readonly("direction_error_rad", &FieldMetrics::direction_error_rad)
@@ -164,18 +150,12 @@ void bind_field(py::module_& m) {
       .def_readonly("label", &AngleResidual::label)
       .def_readonly("residual_rad", &AngleResidual::residual_rad)
       .def_readonly("sigma_rad", &AngleResidual::sigma_rad);
-  py::class_<AngleMethodResult>(m, "AngleMethodResult")
-      .def_readonly("model", &AngleMethodResult::model)
-      .def_readonly("A", &AngleMethodResult::A)
-      .def_readonly("decomposition", &AngleMethodResult::decomposition)
-      .def_readonly("sigma_M", &AngleMethodResult::sigma_M)
-      .def_readonly("sigma_decomposition", &AngleMethodResult::sigma_decomposition)
-      .def_readonly("condition_number", &AngleMethodResult::condition_number)
+  py::class_<AngleMethodResult>(m, "AngleMethodResult", "estimate (TriadEstimate) and the rotation residuals")
+      .def_readonly("estimate", &AngleMethodResult::estimate)
       .def_readonly("residuals", &AngleMethodResult::residuals)
       .def_readonly("chi2", &AngleMethodResult::chi2)
       .def_readonly("dof", &AngleMethodResult::dof)
-      .def_readonly("check", &AngleMethodResult::check)
-      .def_readonly("notes", &AngleMethodResult::notes);
+      .def_readonly("max_noncommutativity_rad", &AngleMethodResult::max_noncommutativity_rad);
   m.def("calibrate_angles", &calibrate_angles, py::arg("rotations"), py::arg("options") = AngleMethodOptions{},
         "Angle method: M (and b) from integrated rotations about known axes");
 
@@ -193,18 +173,15 @@ void bind_field(py::module_& m) {
       .def(py::init<>())
       .def_readwrite("min_axis_angle_rad", &RigidAlignmentOptions::min_axis_angle_rad)
       .def_readwrite("suspect_p_value", &RigidAlignmentOptions::suspect_p_value);
-  py::class_<RigidAlignmentResult>(m, "RigidAlignmentResult", "G = R_sensor_ref w; correction A = R^T")
-      .def_readonly("R_sensor_ref", &RigidAlignmentResult::R_sensor_ref)
-      .def_readonly("A", &RigidAlignmentResult::A)
+  py::class_<RigidAlignmentResult>(m, "RigidAlignmentResult", "estimate: M = R_sensor_ref (G = R w), A = R^T")
+      .def_readonly("estimate", &RigidAlignmentResult::estimate)
+      .def_property_readonly("R_sensor_ref", &RigidAlignmentResult::R_sensor_ref)
       .def_readonly("rotation_vector_rad", &RigidAlignmentResult::rotation_vector_rad)
-      .def_readonly("decomposition", &RigidAlignmentResult::decomposition)
+      .def_readonly("covariance_rad2", &RigidAlignmentResult::covariance_rad2)
       .def_readonly("sigma_delta_rad", &RigidAlignmentResult::sigma_delta_rad)
       .def_readonly("residuals", &RigidAlignmentResult::residuals)
       .def_readonly("chi2", &RigidAlignmentResult::chi2)
-      .def_readonly("dof", &RigidAlignmentResult::dof)
-      .def_readonly("check", &RigidAlignmentResult::check)
-      .def_readonly("condition_number", &RigidAlignmentResult::condition_number)
-      .def_readonly("notes", &RigidAlignmentResult::notes);
+      .def_readonly("dof", &RigidAlignmentResult::dof);
   m.def("solve_rigid_alignment", &solve_rigid_alignment, py::arg("observations"),
         py::arg("options") = RigidAlignmentOptions{}, "Wahba: the rotation that best maps reference to measured vectors");
 }

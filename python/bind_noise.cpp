@@ -365,7 +365,7 @@ void bind_terms(py::module_& m) {
 }
 
 void bind_channel_csv(py::module_& m) {
-  py::enum_<SensorKind>(m, "SensorKind").value("gyro", SensorKind::kGyro).value("accel", SensorKind::kAccel);
+  py::enum_<noise::SensorKind>(m, "SensorKind").value("gyro", noise::SensorKind::kGyro).value("accel", noise::SensorKind::kAccel);
   py::class_<ChannelUnit>(m, "ChannelUnit", "Unit of a column from its name suffix")
       .def_readonly("sensor", &ChannelUnit::sensor)
       .def_readonly("type", &ChannelUnit::type)

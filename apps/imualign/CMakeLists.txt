@@ -5,6 +5,8 @@ add_executable(imualign_cli
   cmd_calibrate.cpp
   calibrate_report.cpp
   calibrate_angle_rigid.cpp
+  calibrate_output.cpp
+  cmd_combine.cpp
   cmd_apply.cpp
   cmd_budget.cpp
   cmd_impact.cpp

@@ -35,13 +35,16 @@ void print_vector(const char* name, const Eigen::Vector3d& v, const Eigen::Vecto
   std::printf("\n");
 }
 
-void print_estimate(const EstimateView& e) {
-  print_matrix("M, sensitivity (G = M omega + b), +/- 1 sigma", e.model.M, &e.sigma_M, 1.0, "");
-  print_matrix("A = M^-1, correction (omega = A (G - b)), +/- 1 sigma", e.A, &e.sigma_A, 1.0, "");
+void print_estimate(const TriadEstimate& e) {
+  const bool gyro = e.kind == SensorKind::kGyro;
+  print_matrix(gyro ? "M, sensitivity (G = M omega + b), +/- 1 sigma" : "M, sensitivity (a = M f + b), +/- 1 sigma", e.M,
+               &e.sigma_M, 1.0, "");
+  print_matrix(gyro ? "A = M^-1, correction (omega = A (G - b)), +/- 1 sigma" : "A = M^-1, correction (f = A (a - b)), +/- 1 sigma",
+               e.A, &e.sigma_A, 1.0, "");
   const auto& d = e.decomposition;
   const auto& sd = e.sigma_decomposition;
   std::printf("Bias and decomposition (+/- 1 sigma)\n");
-  print_vector("bias, deg/s", e.model.b_rad_s, e.sigma_b_rad_s, kDegPerRad, "xyz");
+  print_vector(gyro ? "bias, deg/s" : "bias, m/s^2", e.bias_si, e.sigma_bias_si, gyro ? kDegPerRad : 1.0, "xyz");
   print_vector("scale error, ppm", d.scale - Eigen::Vector3d::Ones(), sd.scale, 1e6, "xyz");
   print_vector("axis-to-frame, deg", d.axis_to_frame_rad, sd.axis_to_frame_rad, kDegPerRad, "xyz");
   std::printf("  %-24s", "axis-to-axis - 90, deg");
@@ -52,7 +55,7 @@ void print_estimate(const EstimateView& e) {
   print_vector("rotation vector, deg", d.rotation_vector_rad, sd.rotation_vector_rad, kDegPerRad, "xyz");
 }
 
-void print_truth_comparison(const std::string& truth_path, const EstimateView& r) {
+void print_truth_comparison(const std::string& truth_path, const TriadEstimate& r) {
   const io::Json t = io::read_json_file(truth_path);
   const TriadModel truth = io::read_model(t, truth_path);
   const MisalignmentDecomposition td = decompose(truth.M);
@@ -77,14 +80,14 @@ void print_truth_comparison(const std::string& truth_path, const EstimateView& r
         r.sigma_decomposition.scale(i) * 1e6);
   }
   for (int i = 0; i < 3; ++i) {
-    row(std::string("bias ") + ax[i] + ", deg/s", truth.b_rad_s(i) * kDegPerRad, r.model.b_rad_s(i) * kDegPerRad,
-        r.sigma_b_rad_s(i) * kDegPerRad);
+    row(std::string("bias ") + ax[i] + ", deg/s", truth.b_rad_s(i) * kDegPerRad, r.bias_si(i) * kDegPerRad,
+        r.sigma_bias_si(i) * kDegPerRad);
   }
   double worst = 0;
   for (int i = 0; i < 3; ++i)
     worst = std::max(worst, std::fabs(r.decomposition.axis_to_frame_rad(i) - td.axis_to_frame_rad(i)) * kDegPerRad);
   std::printf("  largest axis-to-frame error: %.2e deg; max |M - M_true| = %.2e\n", worst,
-              (r.model.M - truth.M).cwiseAbs().maxCoeff());
+              (r.M - truth.M).cwiseAbs().maxCoeff());
 }
 
 }  // namespace imualign::cli

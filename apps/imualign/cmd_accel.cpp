@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <string>
 
+#include "calibrate_output.hpp"
 #include "cli_util.hpp"
 #include "command.hpp"
 #include "imualign/calib/accel_static.hpp"
@@ -13,7 +14,7 @@ namespace imualign::cli {
 namespace {
 
 struct AccelFlags {
-  std::string imucal, log;
+  std::string imucal, log, out;
   std::string method = "least-squares";
   double sample_rate_hz = 0.0;
   double gravity_m_s2 = 9.80665;
@@ -37,6 +38,10 @@ int run_accel(const AccelFlags& f) {
     o.gravity = f.gravity_m_s2;
     o.rotation_angle = f.rotation_angle_deg;
     const auto r = calib::ferraris_calibration(calib::ferraris_regions(s.part, s.accel_raw, s.gyro_raw, s.path), o);
+    ImuCalibration imu = calib::ferraris_imu_calibration(r);
+    const std::vector<InputDigest> inputs = digest_inputs({{"imucal_session", f.imucal}});
+    imu.accel->provenance.inputs = imu.gyro->provenance.inputs = imu.gyro_g_sensitivity->provenance.inputs = inputs;
+    write_calibration(f.out, io::imu_calibration_to_json(imu));
     std::printf("imualign calibrate-accel: Ferraris (imucal conventions) on %s, %zu rows\n", f.imucal.c_str(), s.part.size());
     print3("K_a", r.K_a);
     print3("R_a", r.R_a);
@@ -54,31 +59,43 @@ int run_accel(const AccelFlags& f) {
     print3("  K_ga", r.sigma_K_ga);
     std::printf("residual check: not tested: the Ferraris closed form fits its six poses and three rotations exactly "
                 "(no redundancy); use --log with 10 or more poses (12-20 recommended) for a tested least-squares fit\n");
+    if (!f.out.empty()) std::fprintf(stderr, "calibrate-accel: wrote %s\n", f.out.c_str());
     return 0;
   }
   if (f.log.empty()) throw std::invalid_argument("give --imucal (Ferraris session) or --log (IMU CSV)");
   io::ImuLogReadOptions ro;
   ro.rebuild_time = f.rebuild_time;
   const io::ImuLog log = io::read_imu_csv(f.log, ro);
-  const auto d = calib::detect_static_intervals(log);
-  calib::check_static_intervals(log, d.intervals);
   calib::AccelStaticOptions o;
   o.method = calib::parse_accel_method(f.method);
   o.gravity_m_s2 = f.gravity_m_s2;
   o.suspect_p_value = f.suspect_p_value;
   o.model_error_m_s2 = f.model_error_m_s2;
-  const auto r = calib::calibrate_accel_static(d.intervals, o);
+  calib::AccelStaticSession session = calib::calibrate_accel_log(log, o);
+  session.result.estimate.provenance.inputs = digest_inputs({{"log", f.log}});
+  const calib::AccelCalibration& r = session.result;
+  const auto& d = session.statics;
+  ImuCalibration imu;
+  // Least squares fixes the frame to the accelerometer triad (x axis, x-y plane); the
+  // six-position poses define the fixture's axes.
+  imu.frame = r.method == calib::AccelMethod::kLeastSquares ? "accelerometer_triad" : "fixture";
+  imu.accel = r.estimate;
+  io::CalibrationExtras extras;
+  extras.accel = accel_extras(r);
+  write_calibration(f.out, io::imu_calibration_to_json(imu, extras));
   std::printf("imualign calibrate-accel: %s over %zu static poses of %s\n", calib::accel_method_name(r.method),
               d.intervals.size(), f.log.c_str());
-  print3("M_a (a = M_a f + b_a)", r.M_a);
-  print3("sigma M_a", r.sigma_M);
-  std::printf("b_a, m/s^2  %.6f %.6f %.6f  +/- %.2g %.2g %.2g\n", r.b_a_m_s2(0), r.b_a_m_s2(1), r.b_a_m_s2(2), r.sigma_b_m_s2(0),
-              r.sigma_b_m_s2(1), r.sigma_b_m_s2(2));
+  const TriadEstimate& e = r.estimate;
+  print3("M_a (a = M_a f + b_a)", e.M);
+  print3("sigma M_a", e.sigma_M);
+  std::printf("b_a, m/s^2  %.6f %.6f %.6f  +/- %.2g %.2g %.2g\n", e.bias_si(0), e.bias_si(1), e.bias_si(2), e.sigma_bias_si(0),
+              e.sigma_bias_si(1), e.sigma_bias_si(2));
   std::printf("rms of |f| - g over the poses: %.6f m/s^2\n", r.rms_norm_error_m_s2);
-  if (r.method == calib::AccelMethod::kLeastSquares) std::printf("condition number %.4g\n", r.condition_number);
-  std::printf("residual check: %s\n", r.check.summary.c_str());
-  for (const auto& n : r.notes) std::printf("  note: %s\n", n.c_str());
-  return suspect_exit_code("calibrate-accel", r.check.suspect);
+  if (r.method == calib::AccelMethod::kLeastSquares) std::printf("condition number %.4g\n", e.condition_number);
+  std::printf("residual check: %s\n", e.check.summary.c_str());
+  for (const auto& n : e.notes) std::printf("  note: %s\n", n.c_str());
+  if (!f.out.empty()) std::fprintf(stderr, "calibrate-accel: wrote %s\n", f.out.c_str());
+  return suspect_exit_code("calibrate-accel", e.check.suspect);
 }
 
 }  // namespace
@@ -103,6 +120,7 @@ Subcommand add_calibrate_accel(CLI::App& root) {
   app->add_option("--gravity-m-s2", f->gravity_m_s2, "Local gravity")->capture_default_str()->check(CLI::PositiveNumber);
   app->add_option("--rotation-angle-deg", f->rotation_angle_deg, "Ferraris rotation angle (imucal: -360, clockwise)")->capture_default_str();
   app->add_flag("--rebuild-time", f->rebuild_time, "Rebuild uniform time from the median rate (coarse time stamps), checked");
+  app->add_option("--out", f->out, "Write the calibration file (version 3) here; Ferraris: accelerometer, gyro and g-sensitivity");
   add_suspect_p_value_option(app, f->suspect_p_value);
   app->add_option("--model-error-m-s2", f->model_error_m_s2,
                   "Residual check: unmodelled error accepted per pose (1 sigma of |f|, m/s^2)")

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "calibrate_angle_rigid.hpp"
+#include "calibrate_output.hpp"
 #include "calibrate_report.hpp"
 #include "cli_util.hpp"
 #include "command.hpp"
@@ -52,13 +53,13 @@ void print_summary(const CalibrateFlags& f, const io::GyroLog& log, const calib:
                 res.residual_rad_s(2) * kDegPerRad, res.used ? "yes" : "no");
   }
   std::printf("\n");
-  print_estimate({r.model, r.A, r.sigma_M, r.sigma_A, r.sigma_b_rad_s, r.decomposition, r.sigma_decomposition});
-  std::printf("  condition number %.4g", r.condition_number);
+  print_estimate(r.estimate);
+  std::printf("  condition number %.4g", r.estimate.condition_number);
   if (r.dof > 0 && r.chi2.sum() > 0) {
     std::printf(", chi2/dof per axis %.3g %.3g %.3g (dof %d)", r.chi2(0) / r.dof, r.chi2(1) / r.dof, r.chi2(2) / r.dof, r.dof);
   }
-  std::printf("\n  residual check: %s\n", r.check.summary.c_str());
-  for (const auto& n : r.notes) std::printf("  note: %s\n", n.c_str());
+  std::printf("\n  residual check: %s\n", r.estimate.check.summary.c_str());
+  for (const auto& n : r.estimate.notes) std::printf("  note: %s\n", n.c_str());
 }
 
 int run_calibrate(const CalibrateFlags& f) {
@@ -85,21 +86,23 @@ int run_calibrate(const CalibrateFlags& f) {
   o.segmentation.time_offset_s = f.time_offset_s;
   o.segmentation.earth_rate = f.earth_rate;
   if (!std::isnan(f.range_dps)) o.segmentation.range_rad_s = units::dps_to_rad_s(f.range_dps);
-  const calib::RateTableSession session = calib::calibrate_rate_table_log(log, schedule, o);
-  const io::Json j = io::calibration_to_json(
-      session, {{"log", f.log, io::sha256_file_hex(f.log)}, {"schedule", f.schedule, io::sha256_file_hex(f.schedule)}});
-  if (!f.out.empty()) io::write_file_atomic(f.out, io::dump(j));
+  calib::RateTableSession session = calib::calibrate_rate_table_log(log, schedule, o);
+  session.result.estimate.provenance.inputs = digest_inputs({{"log", f.log}, {"schedule", f.schedule}});
+  ImuCalibration imu;
+  imu.gyro = session.result.estimate;
+  const io::Json j = io::imu_calibration_to_json(imu, rate_table_extras(session));
+  write_calibration(f.out, j);
   if (f.json) {
     print_json(j);
   } else {
     print_summary(f, log, session);
     if (!f.truth.empty()) {
       const calib::RateTableResult& r = session.result;
-      print_truth_comparison(f.truth, {r.model, r.A, r.sigma_M, r.sigma_A, r.sigma_b_rad_s, r.decomposition, r.sigma_decomposition});
+      print_truth_comparison(f.truth, r.estimate);
     }
   }
   if (!f.out.empty()) std::fprintf(stderr, "calibrate: wrote %s\n", f.out.c_str());
-  return suspect_exit_code("calibrate", session.result.suspect);
+  return suspect_exit_code("calibrate", session.result.suspect());
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <fstream>
 #include <string>
 
+#include "calibrate_output.hpp"
 #include "cli_util.hpp"
 #include "command.hpp"
 #include "imualign/calib/field_calibration.hpp"
@@ -26,16 +27,6 @@ struct FieldFlags {
   double suspect_p_value = kDefaultSuspectPValue;
   double accel_model_error_m_s2 = 0.0, gyro_model_error_deg = 0.0;
 };
-
-io::Json matrix_json(const Eigen::MatrixXd& m) {
-  io::Json j = io::Json::array();
-  for (Eigen::Index r = 0; r < m.rows(); ++r) {
-    io::Json row = io::Json::array();
-    for (Eigen::Index c = 0; c < m.cols(); ++c) row.push_back(m(r, c));
-    j.push_back(m.cols() == 1 ? io::Json(m(r, 0)) : row);
-  }
-  return j;
-}
 
 // imu_tk's .calib text: T (3x3), K (3x3 diagonal), B (3).
 void read_imu_tk_calib(const std::string& path, Eigen::Matrix3d& T, Eigen::Vector3d& K, Eigen::Vector3d& B) {
@@ -66,28 +57,17 @@ int run_field(const FieldFlags& f) {
   o.suspect_p_value = f.suspect_p_value;
   o.accel.model_error_m_s2 = f.accel_model_error_m_s2;
   o.model_error_rad = units::deg_to_rad(f.gyro_model_error_deg);
-  const calib::FieldCalibrationResult r = calib::field_calibrate(log, o);
-  io::Json j;
-  j["format"] = "imualign-field-calibration";
-  j["gravity_m_s2"] = f.gravity_m_s2;
-  j["static_intervals"] = io::Json::array();
-  for (const auto& s : r.statics.intervals) j["static_intervals"].push_back({{"t_begin_s", s.t_begin_s}, {"t_end_s", s.t_end_s}, {"samples", s.count}});
-  j["accel"] = {{"M", matrix_json(r.accel.M_a)}, {"b_m_s2", matrix_json(r.accel.b_a_m_s2)}, {"sigma_M", matrix_json(r.accel.sigma_M)},
-                {"sigma_b_m_s2", matrix_json(r.accel.sigma_b_m_s2)}, {"imu_tk_T", matrix_json(r.accel.T)}, {"imu_tk_K", matrix_json(r.accel.K)},
-                {"condition_number", r.accel.condition_number}, {"residual_check", io::residual_check_to_json(r.accel.check)}};
-  j["gyro"] = {{"M", matrix_json(r.gyro.model.M)}, {"b_rad_s", matrix_json(r.gyro.model.b_rad_s)}, {"sigma_M", matrix_json(r.gyro.sigma_M)},
-               {"sigma_b_rad_s", matrix_json(r.gyro.sigma_b_rad_s)}, {"imu_tk_T", matrix_json(r.gyro.T)}, {"imu_tk_K", matrix_json(r.gyro.K)},
-               {"condition_number", r.gyro.condition_number}, {"residual_check", io::residual_check_to_json(r.gyro.check)}};
-  const bool suspect = r.accel.check.suspect || r.gyro.check.suspect;
-  j["suspect"] = suspect;
-  j["metrics"] = {{"rms_norm_error_m_s2", r.metrics.rms_norm_error_m_s2},
-                  {"rms_direction_error_deg", units::rad_to_deg(r.metrics.rms_direction_error_rad)},
-                  {"max_direction_error_deg", units::rad_to_deg(r.metrics.max_direction_error_rad)}};
-  j["notes"] = io::Json::array();
-  for (const auto& n : r.notes) j["notes"].push_back(n);
-  for (const auto& n : r.accel.notes) j["notes"].push_back(n);
-  for (const auto& n : r.gyro.notes) j["notes"].push_back(n);
-  if (!f.out.empty()) io::write_file_atomic(f.out, io::dump(j));
+  calib::FieldCalibrationResult r = calib::field_calibrate(log, o);
+  std::vector<InputDigest> inputs =
+      f.log.empty() ? digest_inputs({{"imu_tk_acc", f.imu_tk_acc}, {"imu_tk_gyro", f.imu_tk_gyro}}) : digest_inputs({{"log", f.log}});
+  r.accel.estimate.provenance.inputs = r.gyro.estimate.provenance.inputs = inputs;
+  ImuCalibration imu;
+  imu.frame = "accelerometer_triad";  // the accelerometer's upper-triangular T fixes the body frame
+  imu.accel = r.accel.estimate;
+  imu.gyro = r.gyro.estimate;
+  const io::Json j = io::imu_calibration_to_json(imu, field_extras(r, f.gravity_m_s2));
+  write_calibration(f.out, j);
+  const bool suspect = imu.suspect();
   if (f.json) {
     print_json(j);
     return suspect_exit_code("field-calibrate", suspect);
@@ -97,11 +77,11 @@ int run_field(const FieldFlags& f) {
   std::printf("Accelerometer  f = T K (a - b)   (imu_tk form; +/- 1 sigma of M in the JSON)\n");
   for (int i = 0; i < 3; ++i)
     std::printf("  T %10.6f %10.6f %10.6f   K %9.6f   b %10.6f m/s^2 +/- %.2g\n", r.accel.T(i, 0), r.accel.T(i, 1), r.accel.T(i, 2),
-                r.accel.K(i), r.accel.b_a_m_s2(i), r.accel.sigma_b_m_s2(i));
+                r.accel.K(i), r.accel.estimate.bias_si(i), r.accel.estimate.sigma_bias_si(i));
   std::printf("Gyro  omega = T K (G - b)\n");
   for (int i = 0; i < 3; ++i)
     std::printf("  T %10.6f %10.6f %10.6f   K %9.6f   b %11.7f rad/s +/- %.2g\n", r.gyro.T(i, 0), r.gyro.T(i, 1), r.gyro.T(i, 2),
-                r.gyro.K(i), r.gyro.model.b_rad_s(i), r.gyro.sigma_b_rad_s(i));
+                r.gyro.K(i), r.gyro.estimate.bias_si(i), r.gyro.estimate.sigma_bias_si(i));
   std::printf("Quality over the static intervals\n");
   print_metrics("imualign", r.metrics);
   if (!f.compare_acc.empty() && !f.compare_gyro.empty()) {
@@ -112,10 +92,12 @@ int run_field(const FieldFlags& f) {
     print_metrics("imu_tk", calib::evaluate_field_calibration(log, r.statics.intervals, Ta * Ka.asDiagonal(), Ba,
                                                               Tg * Kg.asDiagonal(), Bg, f.gravity_m_s2));
   }
-  std::printf("Residual checks (condition numbers: accelerometer %.3g, gyro %.3g)\n", r.accel.condition_number,
-              r.gyro.condition_number);
-  std::printf("  accelerometer: %s\n  gyro: %s\n", r.accel.check.summary.c_str(), r.gyro.check.summary.c_str());
-  for (const auto& n : j["notes"]) std::printf("  note: %s\n", n.get<std::string>().c_str());
+  std::printf("Residual checks (condition numbers: accelerometer %.3g, gyro %.3g)\n", r.accel.estimate.condition_number,
+              r.gyro.estimate.condition_number);
+  std::printf("  accelerometer: %s\n  gyro: %s\n", r.accel.estimate.check.summary.c_str(), r.gyro.estimate.check.summary.c_str());
+  for (const auto& n : r.notes) std::printf("  note: %s\n", n.c_str());
+  for (const auto& n : r.accel.estimate.notes) std::printf("  note: %s\n", n.c_str());
+  for (const auto& n : r.gyro.estimate.notes) std::printf("  note: %s\n", n.c_str());
   if (!f.out.empty()) std::fprintf(stderr, "field-calibrate: wrote %s\n", f.out.c_str());
   return suspect_exit_code("field-calibrate", suspect);
 }
@@ -141,7 +123,7 @@ Subcommand add_field_calibrate(CLI::App& root) {
   app->add_option("--compare-imu-tk-acc", f->compare_acc, "imu_tk accelerometer .calib: print its quality on the same intervals")
       ->check(CLI::ExistingFile);
   app->add_option("--compare-imu-tk-gyro", f->compare_gyro, "imu_tk gyro .calib (with --compare-imu-tk-acc)")->check(CLI::ExistingFile);
-  app->add_option("--out", f->out, "Write the calibration JSON here");
+  app->add_option("--out", f->out, "Write the calibration file (version 3: accelerometer and gyro) here");
   app->add_flag("--json", f->json, "Print the calibration JSON instead of the summary");
   add_suspect_p_value_option(app, f->suspect_p_value);
   app->add_option("--accel-model-error-m-s2", f->accel_model_error_m_s2,

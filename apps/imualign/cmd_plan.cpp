@@ -86,7 +86,7 @@ int run_plan(const PlanFlags& f) {
   }
   if (!f.schedule_out.empty()) io::write_file_atomic(f.schedule_out, io::dump(io::schedule_to_json(p.schedule)));
 
-  const std::vector<double> predicted = design::angle_values(p.prediction.sigma_decomposition);
+  const std::vector<double> predicted = design::angle_values(p.prediction.estimate.sigma_decomposition);
   if (f.json) {
     io::Json j;
     j["format"] = "imualign-plan";
@@ -102,8 +102,8 @@ int run_plan(const PlanFlags& f) {
     j["steps"] = p.schedule.steps.size();
     j["total_test_time_s"] = p.total_time_s;
     j["schedule"] = io::schedule_to_json(p.schedule);
-    j["predicted_sigma_M"] = io::to_json(p.prediction.sigma_M);
-    j["predicted_sigma_bias_deg_h"] = io::to_json(Eigen::Vector3d(p.prediction.sigma_b_rad_s * units::rad_s_to_deg_h(1.0)));
+    j["predicted_sigma_M"] = io::to_json(p.prediction.estimate.sigma_M);
+    j["predicted_sigma_bias_deg_h"] = io::to_json(Eigen::Vector3d(p.prediction.estimate.sigma_bias_si * units::rad_s_to_deg_h(1.0)));
     j["predicted_sigma"] = angles_json(predicted);
     if (f.verify > 0) {
       j["verify"] = {{"runs", v.runs},
@@ -113,7 +113,7 @@ int run_plan(const PlanFlags& f) {
                      {"worst_angle", v.worst_angle},
                      {"worst_ratio_observed_predicted", v.worst_ratio}};
     }
-    j["notes"] = p.prediction.notes;
+    j["notes"] = p.prediction.estimate.notes;
     print_json(j);
     return 0;
   }
@@ -128,7 +128,7 @@ int run_plan(const PlanFlags& f) {
               o.settle_s, f.accel_dps2);
   std::printf("Predicted 1-sigma of M (%s):\n", calib::method_name(o.calibration.method));
   for (int i = 0; i < 3; ++i) {
-    std::printf("  %10.3e %10.3e %10.3e\n", p.prediction.sigma_M(i, 0), p.prediction.sigma_M(i, 1), p.prediction.sigma_M(i, 2));
+    std::printf("  %10.3e %10.3e %10.3e\n", p.prediction.estimate.sigma_M(i, 0), p.prediction.estimate.sigma_M(i, 1), p.prediction.estimate.sigma_M(i, 2));
   }
   std::printf("Predicted 1-sigma of the misalignment angles, deg%s:\n", f.verify > 0 ? " (and observed over --verify runs)" : "");
   for (std::size_t k = 0; k < predicted.size(); ++k) {
@@ -143,7 +143,7 @@ int run_plan(const PlanFlags& f) {
     std::printf("Verify: %d simulated sessions (seeds 1..%d); farthest from the prediction: %s, ratio %.3f\n", v.runs, v.runs,
                 v.worst_angle.c_str(), v.worst_ratio);
   }
-  for (const std::string& note : p.prediction.notes) std::printf("Note: %s\n", note.c_str());
+  for (const std::string& note : p.prediction.estimate.notes) std::printf("Note: %s\n", note.c_str());
   return 0;
 }
 

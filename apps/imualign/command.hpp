@@ -23,5 +23,6 @@ Subcommand add_field_calibrate(CLI::App& root);
 Subcommand add_segment(CLI::App& root);
 Subcommand add_report(CLI::App& root);
 Subcommand add_export(CLI::App& root);
+Subcommand add_combine(CLI::App& root);
 
 }  // namespace imualign::cli

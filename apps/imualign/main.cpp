@@ -29,6 +29,7 @@ int main(int argc, char** argv) {
       imualign::cli::add_segment(root),
       imualign::cli::add_report(root),
       imualign::cli::add_export(root),
+      imualign::cli::add_combine(root),
       imualign::cli::add_allan(root),
   };
   try {

@@ -39,11 +39,11 @@ int main() {
   const calib::RateTableSession session = calib::calibrate_rate_table_log(log, schedule);
   const calib::RateTableResult& r = session.result;
   std::printf("rotation about z: %.5f deg +/- %.5f (truth 0.5)\n",
-              units::rad_to_deg(r.decomposition.rotation_vector_rad(2)),
-              units::rad_to_deg(r.sigma_decomposition.rotation_vector_rad(2)));
+              units::rad_to_deg(r.estimate.decomposition.rotation_vector_rad(2)),
+              units::rad_to_deg(r.estimate.sigma_decomposition.rotation_vector_rad(2)));
 
   // 4. Correct a measurement: omega = A (G - b).
-  const Correction correction = make_correction(r.model);
+  const Correction correction = make_correction(r.estimate.model());
   const Eigen::Vector3d measured = sim_options.truth.measure(Eigen::Vector3d(0, units::dps_to_rad_s(30), 0));
   const Eigen::Vector3d corrected = correction.correct(measured);
   std::printf("30 deg/s about y reads (%.4f, %.4f, %.4f) deg/s, corrected (%.4f, %.4f, %.4f) deg/s\n",

@@ -42,15 +42,15 @@ print(f"simulated {len(samples['t_s'])} samples over {schedule.duration_s():.1f}
 # %% Calibrate (least squares over the six segments).
 session = ia.calibrate(ia.GyroLog(samples["t_s"], samples["measured_rad_s"]), schedule)
 res = session.result
-est, truth = ia.decompose(res.model.M), ia.decompose(sim.truth.M)
+est, truth = ia.decompose(res.estimate.M), ia.decompose(sim.truth.M)
 print("axis-to-frame, deg:   estimate          truth        1-sigma")
 for i, a in enumerate("xyz"):
     print(f"  {a}              {math.degrees(est.axis_to_frame_rad[i]):10.5f}  {math.degrees(truth.axis_to_frame_rad[i]):10.5f}"
-          f"  {math.degrees(res.sigma_decomposition.axis_to_frame_rad[i]):10.5f}")
-print("bias, deg/s:", np.degrees(res.model.b_rad_s), "+/-", np.degrees(res.sigma_b_rad_s))
+          f"  {math.degrees(res.estimate.sigma_decomposition.axis_to_frame_rad[i]):10.5f}")
+print("bias, deg/s:", np.degrees(res.estimate.bias_si), "+/-", np.degrees(res.estimate.sigma_bias_si))
 
 # %% Correct the samples (numpy in, numpy out) and check: the corrected rates match the table.
-corrected = ia.apply(ia.make_correction(res.model), samples["measured_rad_s"])
+corrected = ia.apply(ia.make_correction(res.estimate.model()), samples["measured_rad_s"])
 still = np.linalg.norm(samples["actual_omega_global_rad_s"], axis=1) > math.radians(99)
 err_dps = np.degrees(corrected[still] - samples["actual_omega_global_rad_s"][still])
 print(f"corrected - true rate on the plateaus: mean {err_dps.mean(axis=0)} deg/s, rms {err_dps.std():.4f} deg/s")
@@ -69,11 +69,11 @@ ax.legend()
 fig.tight_layout()
 fig.savefig(os.path.join(out, "residuals.png"), dpi=100)
 
-# %% Files: calibration JSON (version 2), C header for the firmware, HTML report.
+# %% Files: calibration file (version 3), C header for the firmware, HTML report.
 cal = ia.CalibrationFile()
-cal.method, cal.model = "least-squares", res.model
+cal.method, cal.model = "least-squares", res.estimate.model()
 ia.write_calibration_file(os.path.join(out, "cal.json"), cal)
-ia.write_text_atomic(os.path.join(out, "gyro_cal.h"), ia.c_header(res.model, name="gyro", unit="dps"))
+ia.write_text_atomic(os.path.join(out, "gyro_cal.h"), ia.c_header(res.estimate.model(), name="gyro", unit="dps"))
 ia.write_text_atomic(os.path.join(out, "report.html"),
                      ia.report_html("Rate-table calibration", calibration=res, axis_to_frame_limit_rad=math.radians(1.5)))
 print("wrote", ", ".join(sorted(os.listdir(out))), "in", out)

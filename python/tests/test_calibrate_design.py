@@ -19,8 +19,8 @@ def test_calibrate_matches_cli(session_files, method):
     s = ia.calibrate(log, schedule, o)
     cli = json.loads(run_cli("calibrate", "--log", session_files / "s.csv", "--schedule", SIX, "--method", method,
                              "--json").stdout)
-    np.testing.assert_allclose(s.result.model.M, np.array(cli["M"]), rtol=0, atol=1e-12)
-    np.testing.assert_allclose(np.degrees(s.result.model.b_rad_s), cli["bias_dps"], rtol=0, atol=1e-12)
+    np.testing.assert_allclose(s.result.estimate.M, np.array(cli["gyro"]["M"]), rtol=0, atol=1e-12)
+    np.testing.assert_allclose(np.degrees(s.result.estimate.bias_si), cli["gyro"]["bias_dps"], rtol=0, atol=1e-12)
     assert len(s.result.residuals) == 6
 
 
@@ -38,9 +38,9 @@ def test_simulate_then_calibrate_recovers_truth():
     n = len(sim["t_s"])
     assert sim["measured_rad_s"].shape == (n, 3) and abs(n - sch.duration_s() * 200) <= 2
     s = ia.calibrate(ia.GyroLog(sim["t_s"], sim["measured_rad_s"]), sch)
-    err = s.result.model.M - o.truth.M
+    err = s.result.estimate.M - o.truth.M
     # within 5 sigma of the stated uncertainty, element by element
-    assert np.all(np.abs(err) <= 5 * s.result.sigma_M + 1e-12)
+    assert np.all(np.abs(err) <= 5 * s.result.estimate.sigma_M + 1e-12)
     assert np.max(np.abs(err)) < 1e-3
 
 

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import imualign as ia
-from conftest import run_cli
+from conftest import SIX as SIX_SCHEDULE, run_cli
 
 
 def model():
@@ -63,15 +63,30 @@ def test_errors_are_value_errors_with_the_library_message(tmp_path):
         ia.parse_method("magic")
 
 
-def test_calibration_file_v2_round_trip(session_files, tmp_path):
+def test_calibration_file_v3_round_trip(session_files, tmp_path):
     cal = ia.read_calibration_file(str(session_files / "cal.json"))
-    assert cal.version == 2 and cal.accel is None
+    assert cal.version == 3 and cal.accel is None
     acc = ia.AccelModel()
     acc.M = np.diag([1.001, 0.999, 1.0])
     acc.b_m_s2 = np.array([0.01, -0.02, 0.03])
     cal.accel = acc
-    ia.write_calibration_file(str(tmp_path / "v2.json"), cal)
-    back = ia.read_calibration_file(str(tmp_path / "v2.json"))
+    ia.write_calibration_file(str(tmp_path / "v3.json"), cal)
+    back = ia.read_calibration_file(str(tmp_path / "v3.json"))
     np.testing.assert_allclose(back.model.M, cal.model.M, atol=1e-15)
     np.testing.assert_allclose(back.accel.b_m_s2, acc.b_m_s2, atol=1e-15)
-    assert json.loads((tmp_path / "v2.json").read_text())["version"] == 2
+    assert json.loads((tmp_path / "v3.json").read_text())["version"] == 3
+
+
+def test_imu_calibration_is_the_estimate_of_every_method(session_files, tmp_path):
+    # The rate-table result's estimate, written as a version-3 file and read back.
+    log = ia.read_gyro_log(str(session_files / "s.csv"))
+    s = ia.calibrate(log, ia.read_schedule_file(SIX_SCHEDULE))
+    imu = ia.ImuCalibration()
+    imu.gyro = s.result.estimate
+    ia.write_imu_calibration(str(tmp_path / "imu.json"), imu)
+    back = ia.read_imu_calibration(str(tmp_path / "imu.json"))
+    assert back.accel is None and back.frame == "global"
+    np.testing.assert_allclose(back.gyro.M, s.result.estimate.M, atol=1e-15)
+    np.testing.assert_allclose(back.gyro.covariance, s.result.estimate.covariance, rtol=1e-15, atol=0)
+    assert back.gyro.kind == ia.TriadKind.gyro
+    assert back.gyro.provenance.method == "least-squares"

@@ -32,8 +32,8 @@ def test_accel_least_squares_recovers_exact_model():
     o.gravity_m_s2 = g
     r = ia.calibrate_accel_static(poses, o)
     # M_a is determined up to a rotation by |f| = g; the non-rotational part and the bias are exact
-    np.testing.assert_allclose(r.b_a_m_s2, b, atol=1e-8)
-    np.testing.assert_allclose(r.M_a @ r.M_a.T, M @ M.T, atol=1e-8)
+    np.testing.assert_allclose(r.estimate.bias_si, b, atol=1e-8)
+    np.testing.assert_allclose(r.estimate.M @ r.estimate.M.T, M @ M.T, atol=1e-8)
 
 
 def test_rigid_alignment_recovers_rotation():
@@ -53,9 +53,9 @@ def test_rigid_residual_check_flags_a_scale_error():
         obs = [ia.VectorObservation(R @ S @ w + rng.normal(scale=sigma, size=3), w, sigma, str(i))
                for i, w in enumerate(axes)]
         r = ia.solve_rigid_alignment(obs)
-        assert r.check.tested and r.check.dof == 15
-        assert r.check.suspect == suspect, r.check.summary
-        assert abs(r.condition_number - 1.0) < 1e-12
+        assert r.estimate.check.tested and r.estimate.check.dof == 15
+        assert r.estimate.check.suspect == suspect, r.estimate.check.summary
+        assert abs(r.estimate.condition_number - 1.0) < 1e-12
 
 
 def test_angle_method_recovers_M():
@@ -69,7 +69,7 @@ def test_angle_method_recovers_M():
         a.integrated_rad = M @ a.reference_rad
         rots.append(a)
     r = ia.calibrate_angles(rots)
-    np.testing.assert_allclose(r.model.M, M, atol=1e-12)
+    np.testing.assert_allclose(r.estimate.M, M, atol=1e-12)
 
 
 def test_c_header_holds_float_A_and_bias():

@@ -7,6 +7,7 @@ target_sources(imualign PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/accel_static.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/angle_method.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/rigid_alignment.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/angle_rigid_session.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/field_calibration.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/ceres_solve.cpp
 )

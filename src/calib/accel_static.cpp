@@ -10,6 +10,7 @@
 #include "ceres_solve.hpp"
 
 #include "imualign/core/errors.hpp"
+#include "imualign/core/units.hpp"
 
 namespace imualign::calib {
 
@@ -288,11 +289,7 @@ Params9 initial_from_ellipsoid(const std::vector<StaticInterval>& poses, double 
 }  // namespace
 
 void update_accel_residuals(AccelCalibration& r, const std::vector<StaticInterval>& poses, double g) {
-  r.A_a = r.M_a.inverse();
-  r.decomposition = decompose(r.M_a);
-  for (int i = 0; i < 9; ++i) r.sigma_M(i / 3, i % 3) = std::sqrt(std::max(0.0, r.covariance(i, i)));
-  for (int i = 0; i < 3; ++i) r.sigma_b_m_s2(i) = std::sqrt(std::max(0.0, r.covariance(9 + i, 9 + i)));
-  propagate_uncertainty(r.M_a, r.covariance, r.sigma_A, r.sigma_decomposition);
+  complete_estimate(r.estimate);
   double ss = 0.0;
   r.residuals.clear();
   for (const auto& s : poses) {
@@ -302,7 +299,7 @@ void update_accel_residuals(AccelCalibration& r, const std::vector<StaticInterva
     pr.t_end_s = s.t_end_s;
     const Eigen::Vector3d f = r.calibrate(s.mean_accel_m_s2);
     pr.residual_m_s2 = f.norm() - g;
-    const Eigen::Vector3d u = r.A_a.transpose() * f.normalized();
+    const Eigen::Vector3d u = r.estimate.A.transpose() * f.normalized();
     pr.sigma_m_s2 = std::sqrt(std::max(0.0, u.dot(s.accel_cov_of_mean_m2_s4 * u)));
     ss += pr.residual_m_s2 * pr.residual_m_s2;
     r.residuals.push_back(pr);
@@ -347,9 +344,9 @@ AccelCalibration six_position(const std::vector<StaticInterval>& poses, const Ac
   const Eigen::Matrix<double, 12, 1> v = solve(means);
   AccelCalibration r;
   r.method = AccelMethod::kSixPosition;
-  for (int i = 0; i < 9; ++i) r.M_a(i / 3, i % 3) = v(i);
-  r.b_a_m_s2 = v.tail<3>();
-  if (!r.M_a.allFinite() || !(std::fabs(r.M_a.determinant()) > 0)) {
+  for (int i = 0; i < 9; ++i) r.estimate.M(i / 3, i % 3) = v(i);
+  r.estimate.bias_si = v.tail<3>();
+  if (!r.estimate.M.allFinite() || !(std::fabs(r.estimate.M.determinant()) > 0)) {
     throw GeometryError("six-position method: the poses do not span three axes; record each axis up and down");
   }
   // Covariance: numerical Jacobian with respect to the 18 pose means (each with its own noise).
@@ -365,11 +362,11 @@ AccelCalibration six_position(const std::vector<StaticInterval>& poses, const Ac
       J.col(3 * j + a) = (solve(mp) - solve(mm)) / (2.0 * h);
     }
   }
-  r.covariance = J * S * J.transpose();
-  const Eigen::Matrix3d A = r.M_a.inverse();
+  r.estimate.covariance = J * S * J.transpose();
+  const Eigen::Matrix3d A = r.estimate.M.inverse();
   r.K = A.diagonal();  // imu_tk form f = T K (a - b) with unit diagonal of T (general T here)
   r.T = A * r.K.cwiseInverse().asDiagonal();
-  r.notes.push_back("six-position closed form (Ferraris; spec 5.1): exact fit, no redundancy to check it against");
+  r.estimate.notes.push_back("six-position closed form (Ferraris; spec 5.1): exact fit, no redundancy to check it against");
   update_accel_residuals(r, used, o.gravity_m_s2);
   return r;
 }
@@ -447,7 +444,7 @@ AccelCalibration least_squares(const std::vector<StaticInterval>& poses, const A
     note.precision(3);
     note << "pose means scatter beyond their noise: an extra " << std::sqrt(extra_var)
          << " m/s^2 (1 sigma) per pose is included in the weights and the uncertainty";
-    r.notes.push_back(note.str());
+    r.estimate.notes.push_back(note.str());
   }
   // Weighted Jacobian at the solution (numerical, 9 columns) -> covariance (J^T J)^-1.
   const auto residuals = [&](const Params9& q) {
@@ -472,7 +469,7 @@ AccelCalibration least_squares(const std::vector<StaticInterval>& poses, const A
         << cond << "); record poses in more varied orientations (each axis up, down and tilted)";
     throw GeometryError(msg.str());
   }
-  r.condition_number = cond;
+  r.estimate.condition_number = cond;
   const Eigen::Matrix<double, 9, 9> cov9 = (J.transpose() * J).inverse();
   std::vector<double> sig;
   for (int k = 0; k < K; ++k) sig.push_back(1.0 / inv_sigma[static_cast<std::size_t>(k)]);
@@ -480,8 +477,8 @@ AccelCalibration least_squares(const std::vector<StaticInterval>& poses, const A
   const Eigen::VectorXd res = residuals(p);
   r.chi2 = weighted ? res.squaredNorm() : 0.0;
   r.dof = K - 9;
-  r.notes.push_back("gravity-norm least squares (Tedaldi et al. 2014); frame = accelerometer triad (x axis, x-y plane)");
-  if (!weighted) r.notes.push_back("poses have no noise (zero variance): unweighted fit, uncertainties are 0");
+  r.estimate.notes.push_back("gravity-norm least squares (Tedaldi et al. 2014); frame = accelerometer triad (x axis, x-y plane)");
+  if (!weighted) r.estimate.notes.push_back("poses have no noise (zero variance): unweighted fit, uncertainties are 0");
   update_accel_residuals(r, poses, o.gravity_m_s2);
   return r;
 }
@@ -499,29 +496,25 @@ void set_accel_parameters(AccelCalibration& r, const Eigen::Matrix<double, 9, 1>
     G.col(c) = (model_vector(pp) - model_vector(pm)) / (2.0 * h);
   }
   const Eigen::Matrix<double, 12, 1> v = model_vector(p);
-  for (int i = 0; i < 9; ++i) r.M_a(i / 3, i % 3) = v(i);
-  r.b_a_m_s2 = v.tail<3>();
-  r.covariance = G * cov9 * G.transpose();
+  for (int i = 0; i < 9; ++i) r.estimate.M(i / 3, i % 3) = v(i);
+  r.estimate.bias_si = v.tail<3>();
+  r.estimate.covariance = G * cov9 * G.transpose();
   r.parameters = p;
   r.pose_sigma_m_s2 = pose_sigma_m_s2;
   r.T << 1, -p(0), p(1), 0, 1, -p(2), 0, 0, 1;
   r.K = p.segment<3>(3);
-  r.A_a = r.M_a.inverse();
-  r.decomposition = decompose(r.M_a);
-  for (int i = 0; i < 9; ++i) r.sigma_M(i / 3, i % 3) = std::sqrt(std::max(0.0, r.covariance(i, i)));
-  for (int i = 0; i < 3; ++i) r.sigma_b_m_s2(i) = std::sqrt(std::max(0.0, r.covariance(9 + i, 9 + i)));
-  propagate_uncertainty(r.M_a, r.covariance, r.sigma_A, r.sigma_decomposition);
+  complete_estimate(r.estimate);
 }
 
 void update_accel_check(AccelCalibration& r, double suspect_p_value, double model_error_m_s2) {
   if (r.method == AccelMethod::kSixPosition) {
-    r.check = untested_check("the six-position closed form fits its six poses exactly (no redundancy)");
+    r.estimate.check = untested_check("the six-position closed form fits its six poses exactly (no redundancy)");
     return;
   }
   double chi2 = 0.0;
   for (const auto& p : r.residuals) {
     if (!(p.sigma_m_s2 > 0)) {
-      r.check = untested_check("a pose has no noise estimate (zero variance)");
+      r.estimate.check = untested_check("a pose has no noise estimate (zero variance)");
       return;
     }
     chi2 += p.residual_m_s2 * p.residual_m_s2 / (p.sigma_m_s2 * p.sigma_m_s2 + model_error_m_s2 * model_error_m_s2);
@@ -529,17 +522,91 @@ void update_accel_check(AccelCalibration& r, double suspect_p_value, double mode
   std::ostringstream against;
   against << "the noise of the pose means";
   if (model_error_m_s2 > 0) against << " and a model error of " << model_error_m_s2 << " m/s^2";
-  r.check = chi2_check(chi2, static_cast<int>(r.residuals.size()) - 9, suspect_p_value, against.str());
-  note_suspect(r.notes, r.check,
+  r.estimate.check = chi2_check(chi2, static_cast<int>(r.residuals.size()) - 9, suspect_p_value, against.str());
+  note_suspect(r.estimate.notes, r.estimate.check,
                "the accelerometer has errors the 9-parameter model does not describe (temperature drift, "
                "non-linearity) or a pose was not still; look at the pose residuals");
+}
+
+ImuCalibration ferraris_imu_calibration(const FerrarisResult& r) {
+  constexpr double d2r = units::kRadPerDeg;
+  // 39 Ferraris outputs -> (M_a 9, b_a 3, M_g 9, b_g 3 in rad/s, K_ga 9 in rad/s per m/s^2).
+  const auto map = [&](const Eigen::Matrix<double, kFerrarisOut, 1>& v) {
+    Eigen::Matrix3d Kg = Eigen::Vector3d(v.segment<3>(0)).asDiagonal(), Rg, Kga, Ra;
+    Eigen::Matrix3d Ka = Eigen::Vector3d(v.segment<3>(24)).asDiagonal();
+    for (int i = 0; i < 9; ++i) {
+      Rg(i / 3, i % 3) = v(3 + i);
+      Kga(i / 3, i % 3) = v(12 + i);
+      Ra(i / 3, i % 3) = v(27 + i);
+    }
+    const Eigen::Matrix3d Ma = Ka * Ra, Mg = Kg * Rg;
+    Eigen::Matrix<double, 33, 1> out;
+    for (int i = 0; i < 9; ++i) {
+      out(i) = Ma(i / 3, i % 3);
+      out(12 + i) = Mg(i / 3, i % 3);
+      out(24 + i) = Kga(i / 3, i % 3) * d2r;
+    }
+    out.segment<3>(9) = v.segment<3>(36);
+    out.segment<3>(21) = v.segment<3>(21) * d2r;
+    return out;
+  };
+  const Eigen::Matrix<double, kFerrarisOut, 1> v0 = ferraris_outputs(r);
+  const Eigen::Matrix<double, 33, 1> y = map(v0);
+  Eigen::Matrix<double, 33, 33> C = Eigen::Matrix<double, 33, 33>::Zero();
+  if (r.covariance.rows() == kFerrarisOut && r.covariance.cols() == kFerrarisOut) {
+    Eigen::Matrix<double, 33, kFerrarisOut> J;
+    for (int c = 0; c < kFerrarisOut; ++c) {
+      const double h = 1e-7 * std::max(1.0, std::fabs(v0(c)));
+      Eigen::Matrix<double, kFerrarisOut, 1> vp = v0, vm = v0;
+      vp(c) += h;
+      vm(c) -= h;
+      J.col(c) = (map(vp) - map(vm)) / (2.0 * h);
+    }
+    C = J * r.covariance * J.transpose();
+  }
+  const auto triad = [&](SensorKind kind, int at) {
+    TriadEstimate e;
+    e.kind = kind;
+    for (int i = 0; i < 9; ++i) e.M(i / 3, i % 3) = y(at + i);
+    e.bias_si = y.segment<3>(at + 9);
+    e.covariance = C.block<12, 12>(at, at);
+    e.provenance.method = "ferraris";
+    e.provenance.tool_version = tool_version();
+    e.check = untested_check("the Ferraris closed form fits its six poses and three rotations exactly (no redundancy)");
+    e.notes = r.notes;
+    e.notes.push_back("Ferraris closed form (imucal conventions): raw inputs taken as m/s^2 and deg/s");
+    complete_estimate(e);
+    return e;
+  };
+  ImuCalibration c;
+  c.frame = "fixture";
+  c.accel = triad(SensorKind::kAccelerometer, 0);
+  c.gyro = triad(SensorKind::kGyro, 12);
+  GSensitivity g;
+  for (int i = 0; i < 9; ++i) g.K_ga_rad_s_per_m_s2(i / 3, i % 3) = y(24 + i);
+  g.covariance = C.block<9, 9>(24, 24);
+  g.provenance = c.gyro->provenance;
+  c.gyro_g_sensitivity = g;
+  return c;
 }
 
 AccelCalibration calibrate_accel_static(const std::vector<StaticInterval>& poses, const AccelStaticOptions& o) {
   if (!(o.gravity_m_s2 > 0)) throw std::invalid_argument("gravity_m_s2 must be positive");
   AccelCalibration r = o.method == AccelMethod::kSixPosition ? six_position(poses, o) : least_squares(poses, o);
   update_accel_check(r, o.suspect_p_value, o.model_error_m_s2);
+  r.estimate.kind = SensorKind::kAccelerometer;
+  r.estimate.provenance.method = accel_method_name(r.method);
+  r.estimate.provenance.tool_version = tool_version();
   return r;
+}
+
+AccelStaticSession calibrate_accel_log(const io::ImuLog& log, const AccelStaticOptions& o) {
+  AccelStaticSession s;
+  s.statics = detect_static_intervals(log);
+  check_static_intervals(log, s.statics.intervals);
+  s.result = calibrate_accel_static(s.statics.intervals, o);
+  s.result.estimate.notes.insert(s.result.estimate.notes.end(), log.notes.begin(), log.notes.end());
+  return s;
 }
 
 }  // namespace imualign::calib

@@ -77,11 +77,14 @@ AngleMethodResult calibrate_angles(const std::vector<AngleRotation>& rot, const 
     throw GeometryError(msg.str());
   }
   AngleMethodResult out;
+  out.estimate.kind = SensorKind::kGyro;
+  out.estimate.provenance.method = "angle";
+  out.estimate.provenance.tool_version = tool_version();
   const Eigen::JacobiSVD<Eigen::MatrixXd> psvd(Phi);
-  out.condition_number = psvd.singularValues()(0) / psvd.singularValues()(P - 1);
-  if (!(out.condition_number <= o.max_condition)) {
+  out.estimate.condition_number = psvd.singularValues()(0) / psvd.singularValues()(P - 1);
+  if (!(out.estimate.condition_number <= o.max_condition)) {
     std::ostringstream msg;
-    msg << "angle method: ill-conditioned (condition number " << out.condition_number
+    msg << "angle method: ill-conditioned (condition number " << out.estimate.condition_number
         << ")" << (o.estimate_bias ? "; the bias cannot be told from M: vary the rotation lengths or add opposite turns" : "");
     throw GeometryError(msg.str());
   }
@@ -102,39 +105,35 @@ AngleMethodResult calibrate_angles(const std::vector<AngleRotation>& rot, const 
     if (o.estimate_bias) C.col(3) /= tmax;
     const Eigen::VectorXd x = C.transpose() * y;
     const Eigen::MatrixXd cov = C.transpose() * var.asDiagonal() * C;
-    out.model.M.row(i) = x.head<3>().transpose();
-    out.model.b_rad_s(i) = o.estimate_bias ? x(3) : o.bias_rad_s(i);
+    out.estimate.M.row(i) = x.head<3>().transpose();
+    out.estimate.bias_si(i) = o.estimate_bias ? x(3) : o.bias_rad_s(i);
     for (int a = 0; a < P; ++a) {
       for (int b = 0; b < P; ++b) {
         const int ia = a < 3 ? 3 * i + a : 9 + i;
         const int ib = b < 3 ? 3 * i + b : 9 + i;
-        out.covariance(ia, ib) = weighted ? cov(a, b) : 0.0;
+        out.estimate.covariance(ia, ib) = weighted ? cov(a, b) : 0.0;
       }
     }
   }
-  out.decomposition = decompose(out.model.M);
-  out.A = out.model.M.inverse();
-  for (int p = 0; p < 9; ++p) out.sigma_M(p / 3, p % 3) = std::sqrt(std::max(0.0, out.covariance(p, p)));
-  for (int i = 0; i < 3; ++i) out.sigma_b_rad_s(i) = std::sqrt(std::max(0.0, out.covariance(9 + i, 9 + i)));
-  propagate_uncertainty(out.model.M, out.covariance, out.sigma_A, out.sigma_decomposition);
+  complete_estimate(out.estimate);
   for (int k = 0; k < K; ++k) {
     const auto& r = rot[static_cast<std::size_t>(k)];
     AngleResidual& res = out.residuals[static_cast<std::size_t>(k)];
     res.label = r.label;
-    res.residual_rad = r.integrated_rad - out.model.M * r.reference_rad - out.model.b_rad_s * r.duration_s();
+    res.residual_rad = r.integrated_rad - out.estimate.M * r.reference_rad - out.estimate.bias_si * r.duration_s();
     res.sigma_rad = r.noise_var_rad2.cwiseMax(0.0).cwiseSqrt();
     if (weighted) out.chi2 += res.residual_rad.cwiseQuotient(res.sigma_rad).cwiseAbs2();
     out.max_noncommutativity_rad = std::max(out.max_noncommutativity_rad, r.noncommutativity_rad);
   }
   out.dof = K - P;
-  out.check = weighted ? chi2_check_per_axis(out.chi2, out.dof, o.suspect_p_value, "the angle random walk over each rotation")
+  out.estimate.check = weighted ? chi2_check_per_axis(out.chi2, out.dof, o.suspect_p_value, "the angle random walk over each rotation")
                        : untested_check("the rotations have no noise estimate");
-  note_suspect(out.notes, out.check,
+  note_suspect(out.estimate.notes, out.estimate.check,
                "a reference angle or axis may be wrong, or a rotation was not about a fixed axis: look at the rotation "
                "residuals");
-  if (!weighted) out.notes.push_back("rotations have no noise estimate: unweighted least squares, uncertainties are 0");
-  if (!o.estimate_bias) out.notes.push_back("bias given (not estimated); its error enters M through b T_k");
-  out.notes.push_back("exact only for rotations about fixed axes (E11-E13): see noncommutativity per rotation");
+  if (!weighted) out.estimate.notes.push_back("rotations have no noise estimate: unweighted least squares, uncertainties are 0");
+  if (!o.estimate_bias) out.estimate.notes.push_back("bias given (not estimated); its error enters M through b T_k");
+  out.estimate.notes.push_back("exact only for rotations about fixed axes (E11-E13): see noncommutativity per rotation");
   return out;
 }
 

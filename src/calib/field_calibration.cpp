@@ -142,18 +142,15 @@ void set_gyro_parameters(GyroFieldCalibration& r, const std::vector<double>& p, 
     G.col(c) = (model_vec(pp) - model_vec(pm)) / (2.0 * h);
   }
   r.parameters = p;
-  r.covariance = G * covp * G.transpose();
-  if (!estimate_bias) r.covariance.bottomRightCorner<3, 3>() = bias_var.asDiagonal();
+  r.estimate.covariance = G * covp * G.transpose();
+  if (!estimate_bias) r.estimate.covariance.bottomRightCorner<3, 3>() = bias_var.asDiagonal();
   const Eigen::Matrix<double, 12, 1> v = model_vec(p);
-  for (int i = 0; i < 9; ++i) r.model.M(i / 3, i % 3) = v(i);
-  r.model.b_rad_s = v.tail<3>();
-  r.A = gyro_tk(p.data());
+  for (int i = 0; i < 9; ++i) r.estimate.M(i / 3, i % 3) = v(i);
+  r.estimate.bias_si = v.tail<3>();
   r.T << 1, -p[0], p[1], p[3], 1, -p[2], -p[4], p[5], 1;
   r.K = Eigen::Vector3d(p[6], p[7], p[8]);
-  r.decomposition = decompose(r.model.M);
-  for (int i = 0; i < 9; ++i) r.sigma_M(i / 3, i % 3) = std::sqrt(std::max(0.0, r.covariance(i, i)));
-  for (int i = 0; i < 3; ++i) r.sigma_b_rad_s(i) = std::sqrt(std::max(0.0, r.covariance(9 + i, 9 + i)));
-  propagate_uncertainty(r.model.M, r.covariance, r.sigma_A, r.sigma_decomposition);
+  complete_estimate(r.estimate);
+  r.estimate.A = gyro_tk(p.data());  // exactly T K
 }
 
 double angle_between(const Eigen::Vector3d& a, const Eigen::Vector3d& b) { return std::atan2(a.cross(b).norm(), a.dot(b)); }
@@ -171,20 +168,20 @@ void update_gyro_check(const io::ImuLog& log, const std::vector<StaticInterval>&
     n += static_cast<double>(s.count);
   }
   if (!(n > 0) || !(arw2 > 0)) {
-    r.check = untested_check("the static intervals show no gyro noise");
+    r.estimate.check = untested_check("the static intervals show no gyro noise");
     return;
   }
   arw2 /= n;
   std::vector<double> dir_var;  // per-component variance of each pose's gravity direction
   for (const auto& s : iv) {
-    const Eigen::Matrix3d c = accel.A_a * s.accel_cov_of_mean_m2_s4 * accel.A_a.transpose();
+    const Eigen::Matrix3d c = accel.estimate.A * s.accel_cov_of_mean_m2_s4 * accel.estimate.A.transpose();
     dir_var.push_back(c.trace() / 3.0 / (gravity_m_s2 * gravity_m_s2));
   }
   double chi2 = 0.0;
   for (std::size_t k = 0; k + 1 < iv.size(); ++k) {
     const std::size_t i0 = iv[k].first + iv[k].count - 1, i1 = iv[k + 1].first;
     double q[4];
-    integrate_move<double>(log.gyro_rad_s, log.t_s, i0, i1, r.A, r.model.b_rad_s, q);
+    integrate_move<double>(log.gyro_rad_s, log.t_s, i0, i1, r.estimate.A, r.estimate.bias_si, q);
     const Eigen::Vector3d u0 = accel.calibrate(iv[k].mean_accel_m_s2).normalized();
     const Eigen::Vector3d u1 = accel.calibrate(iv[k + 1].mean_accel_m_s2).normalized();
     const double T = log.t_s[i1] - log.t_s[i0];
@@ -197,8 +194,8 @@ void update_gyro_check(const io::ImuLog& log, const std::vector<StaticInterval>&
   std::ostringstream against;
   against << "the accelerometer and gyro noise over each move";
   if (o.model_error_rad > 0) against << " and a model error of " << units::rad_to_deg(o.model_error_rad) << " deg";
-  r.check = chi2_check(chi2, 2 * static_cast<int>(iv.size() - 1) - parameters, o.suspect_p_value, against.str());
-  note_suspect(r.notes, r.check,
+  r.estimate.check = chi2_check(chi2, 2 * static_cast<int>(iv.size() - 1) - parameters, o.suspect_p_value, against.str());
+  note_suspect(r.estimate.notes, r.estimate.check,
                "a move may hold a shock or a saturated turn, the time stamps may be wrong, or the gyro has errors the "
                "model does not describe; look at the direction error per move");
 }
@@ -237,6 +234,9 @@ FieldMetrics evaluate_field_calibration(const io::ImuLog& log, const std::vector
 GyroFieldCalibration calibrate_gyro_between_poses(const io::ImuLog& log, const std::vector<StaticInterval>& iv,
                                                   const AccelCalibration& accel, const FieldCalibrationOptions& o) {
   GyroFieldCalibration r;
+  r.estimate.kind = SensorKind::kGyro;
+  r.estimate.provenance.method = "field";
+  r.estimate.provenance.tool_version = tool_version();
   const int moves = static_cast<int>(iv.size()) - 1;
   const int P = o.estimate_gyro_bias ? 12 : 9;
   if (3 * moves <= P) {
@@ -311,14 +311,14 @@ GyroFieldCalibration calibrate_gyro_between_poses(const io::ImuLog& log, const s
   r.residual_sigma = std::sqrt(s2);
   r.moves = moves;
   r.bias_var_rad2_s2 = bias_var;
-  r.condition_number = cond;
+  r.estimate.condition_number = cond;
   set_gyro_parameters(r, p, s2 * (J.transpose() * J).inverse(), bias, bias_var, o.estimate_gyro_bias);
   update_gyro_check(log, iv, accel, r, P, o);
   std::ostringstream note;
   note << "gyro: " << moves << " moves, Ceres " << iterations << " iterations, initial scale "
        << r.initial_scale << " (from the tilt angles), bias "
        << (o.estimate_gyro_bias ? "estimated" : "= mean over the static intervals (Earth rate ignored)");
-  r.notes.push_back(note.str());
+  r.estimate.notes.push_back(note.str());
   return r;
 }
 
@@ -327,7 +327,7 @@ void refine_jointly(const io::ImuLog& log, const std::vector<StaticInterval>& iv
   if (o.estimate_gyro_bias) return;  // the joint step keeps the bias from the static intervals
   Eigen::Matrix<double, 9, 1> pa = accel.parameters;
   std::vector<double> pg = gyro.parameters;
-  const Eigen::Vector3d bias = gyro.model.b_rad_s;
+  const Eigen::Vector3d bias = gyro.estimate.bias_si;
   Eigen::Vector3d pb = bias;
   ceres::Problem problem;
   for (std::size_t k = 0; k < iv.size(); ++k) {
@@ -365,7 +365,7 @@ void refine_jointly(const io::ImuLog& log, const std::vector<StaticInterval>& iv
   std::vector<double> sig = accel.pose_sigma_m_s2;
   set_accel_parameters(accel, pa, cov.topLeftCorner<9, 9>(), sig);
   update_accel_residuals(accel, iv, o.accel.gravity_m_s2);
-  accel.notes.push_back("refined jointly with the gyro (gravity directions between poses constrain the misalignment)");
+  accel.estimate.notes.push_back("refined jointly with the gyro (gravity directions between poses constrain the misalignment)");
   if (bias_known) {
     // Gyro parameters and bias together: (pg, pb) as the 12-parameter form.
     std::vector<double> p12 = pg;
@@ -378,7 +378,7 @@ void refine_jointly(const io::ImuLog& log, const std::vector<StaticInterval>& iv
   std::ostringstream note;
   note << "joint refinement of accelerometer and gyro: " << iterations << " iterations, chi2/dof "
        << 2.0 * cost / std::max(1, dof);
-  gyro.notes.push_back(note.str());
+  gyro.estimate.notes.push_back(note.str());
   update_accel_check(accel, o.accel.suspect_p_value, o.accel.model_error_m_s2);
   update_gyro_check(log, iv, accel, gyro, static_cast<int>(pg.size()), o);
 }
@@ -427,14 +427,16 @@ FieldCalibrationResult field_calibrate(const io::ImuLog& log, const FieldCalibra
   check_static_intervals(log, out.statics.intervals, o.checks);
   out.gyro = calibrate_gyro_between_poses(log, out.statics.intervals, out.accel, o);
   if (o.joint_refinement) refine_jointly(log, out.statics.intervals, out.accel, out.gyro, o);
-  out.metrics = evaluate_field_calibration(log, out.statics.intervals, out.accel.A_a, out.accel.b_a_m_s2, out.gyro.A,
-                                           out.gyro.model.b_rad_s, ao.gravity_m_s2);
+  out.metrics = evaluate_field_calibration(log, out.statics.intervals, out.accel.estimate.A, out.accel.estimate.bias_si, out.gyro.estimate.A,
+                                           out.gyro.estimate.bias_si, ao.gravity_m_s2);
   std::ostringstream note;
   note << out.statics.intervals.size() << " static intervals at threshold multiplier " << out.statics.threshold_multiplier
        << " (searched " << multipliers.size() << " values, kept the best gravity-norm fit)";
   out.notes.push_back(note.str());
   for (const auto& n : out.statics.notes) out.notes.push_back(n);
   for (const auto& n : log.notes) out.notes.push_back(n);
+  out.accel.estimate.provenance.method = "field";
+  out.gyro.estimate.provenance.method = "field";
   return out;
 }
 

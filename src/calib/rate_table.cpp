@@ -97,7 +97,7 @@ std::array<Coefficients, 3> single_axis(const std::vector<Segment>& segs, const 
   const Eigen::Vector3d w0 = s0 >= 0 ? segs[static_cast<std::size_t>(s0)].omega_global_rad_s : Eigen::Vector3d::Zero();
   Eigen::Matrix3d W;
   for (int j = 0; j < 3; ++j) W.col(j) = segs[static_cast<std::size_t>(idx[j])].omega_global_rad_s - w0;
-  const Eigen::Matrix3d P = checked_inverse(W, wmax, o.max_condition, "single-axis method", r.condition_number);
+  const Eigen::Matrix3d P = checked_inverse(W, wmax, o.max_condition, "single-axis method", r.estimate.condition_number);
   Coefficients C = Coefficients::Zero(static_cast<Eigen::Index>(segs.size()), 4);
   for (int j = 0; j < 3; ++j) {
     C.row(idx[j]).head<3>() += P.row(j);
@@ -109,9 +109,9 @@ std::array<Coefficients, 3> single_axis(const std::vector<Segment>& segs, const 
   }
   if (s0 >= 0) {
     C(s0, 3) += 1.0;
-    r.notes.push_back("bias taken from the zero-rate segment '" + segs[static_cast<std::size_t>(s0)].label + "'");
+    r.estimate.notes.push_back("bias taken from the zero-rate segment '" + segs[static_cast<std::size_t>(s0)].label + "'");
   } else {
-    r.notes.push_back(
+    r.estimate.notes.push_back(
         "no zero-rate segment: the bias is not estimated (set to 0) and ends up in M; add a static step, or use "
         "opposite-pairs or least-squares");
   }
@@ -142,7 +142,7 @@ std::array<Coefficients, 3> opposite_pairs(const std::vector<Segment>& segs, con
     D.col(j) = wp - wm;
     s += (wp + wm) / 6.0;
   }
-  const Eigen::Matrix3d P = checked_inverse(D, wmax, o.max_condition, "opposite-pairs method", r.condition_number);
+  const Eigen::Matrix3d P = checked_inverse(D, wmax, o.max_condition, "opposite-pairs method", r.estimate.condition_number);
   Coefficients C = Coefficients::Zero(static_cast<Eigen::Index>(segs.size()), 4);
   for (int j = 0; j < 3; ++j) {
     C.row(plus[j]).head<3>() += P.row(j);
@@ -153,7 +153,7 @@ std::array<Coefficients, 3> opposite_pairs(const std::vector<Segment>& segs, con
     r.residuals[static_cast<std::size_t>(plus[j])].used = true;
     r.residuals[static_cast<std::size_t>(minus[j])].used = true;
   }
-  r.notes.push_back("assumes the bias is the same in both halves of each opposite-rate pair (temperature, time)");
+  r.estimate.notes.push_back("assumes the bias is the same in both halves of each opposite-rate pair (temperature, time)");
   return {C, C, C};
 }
 
@@ -189,11 +189,11 @@ std::array<Coefficients, 3> least_squares(const std::vector<Segment>& segs, cons
         << kAxisNames[dominant_axis(missing)] << " (best both)";
     throw GeometryError(msg.str());
   }
-  r.condition_number = Eigen::JacobiSVD<Eigen::MatrixXd>(Phi).singularValues()(0) /
+  r.estimate.condition_number = Eigen::JacobiSVD<Eigen::MatrixXd>(Phi).singularValues()(0) /
                        Eigen::JacobiSVD<Eigen::MatrixXd>(Phi).singularValues()(3);
-  if (!(r.condition_number <= o.max_condition)) {
+  if (!(r.estimate.condition_number <= o.max_condition)) {
     throw GeometryError("least-squares method: the design matrix is ill-conditioned (condition number " +
-                        std::to_string(r.condition_number) + "); use rotations about three well separated axes");
+                        std::to_string(r.estimate.condition_number) + "); use rotations about three well separated axes");
   }
   std::array<Coefficients, 3> C;
   bool weighted = true;
@@ -209,46 +209,12 @@ std::array<Coefficients, 3> least_squares(const std::vector<Segment>& segs, cons
     Ci.leftCols<3>() /= wmax;                 // undo the rate normalisation of the M columns
     C[static_cast<std::size_t>(i)] = Ci;
   }
-  if (!weighted) r.notes.push_back("segments have no noise estimate: unweighted least squares, uncertainties are 0");
+  if (!weighted) r.estimate.notes.push_back("segments have no noise estimate: unweighted least squares, uncertainties are 0");
   for (auto& res : r.residuals) res.used = true;
   return C;
 }
 
 }  // namespace
-
-void propagate_uncertainty(const Eigen::Matrix3d& M, const Eigen::Matrix<double, 12, 12>& covariance,
-                           Eigen::Matrix3d& sigma_A, DecompositionSigma& sd) {
-  // Derived quantities as one vector: A (9), scale, axis-to-axis, rotation vector,
-  // axis-to-frame (3 each), phi (9) = 30 values.
-  const auto derived = [](const Eigen::Matrix3d& m) {
-    Eigen::Matrix<double, 30, 1> out;
-    const Eigen::Matrix3d A = m.inverse();
-    const MisalignmentDecomposition d = decompose(m);
-    for (int i = 0; i < 9; ++i) out(i) = A(i / 3, i % 3);
-    out.segment<3>(9) = d.scale;
-    out.segment<3>(12) = d.axis_to_axis_rad;
-    out.segment<3>(15) = d.rotation_vector_rad;
-    out.segment<3>(18) = d.axis_to_frame_rad;
-    for (int i = 0; i < 9; ++i) out(21 + i) = d.phi_rad(i / 3, i % 3);
-    return out;
-  };
-  Eigen::Matrix<double, 30, 9> J;
-  for (int p = 0; p < 9; ++p) {
-    const double h = 1e-7 * std::max(1.0, std::fabs(M(p / 3, p % 3)));
-    Eigen::Matrix3d mp = M, mm = M;
-    mp(p / 3, p % 3) += h;
-    mm(p / 3, p % 3) -= h;
-    J.col(p) = (derived(mp) - derived(mm)) / (2.0 * h);
-  }
-  const Eigen::Matrix<double, 9, 9> covM = covariance.topLeftCorner<9, 9>();
-  const Eigen::Matrix<double, 30, 1> sd_all = (J * covM * J.transpose()).diagonal().cwiseMax(0.0).cwiseSqrt();
-  for (int i = 0; i < 9; ++i) sigma_A(i / 3, i % 3) = sd_all(i);
-  sd.scale = sd_all.segment<3>(9);
-  sd.axis_to_axis_rad = sd_all.segment<3>(12);
-  sd.rotation_vector_rad = sd_all.segment<3>(15);
-  sd.axis_to_frame_rad = sd_all.segment<3>(18);
-  for (int i = 0; i < 9; ++i) sd.phi_rad(i / 3, i % 3) = sd_all(21 + i);
-}
 
 RateTableResult calibrate_rate_table(const std::vector<Segment>& segments, const RateTableOptions& options) {
   if (segments.empty()) throw GeometryError("no segments to calibrate from");
@@ -259,6 +225,9 @@ RateTableResult calibrate_rate_table(const std::vector<Segment>& segments, const
   }
   RateTableResult r;
   r.method = options.method;
+  r.estimate.kind = SensorKind::kGyro;
+  r.estimate.provenance.method = method_name(options.method);
+  r.estimate.provenance.tool_version = tool_version();
   r.residuals.resize(segments.size());
   std::array<Coefficients, 3> C;
   switch (options.method) {
@@ -275,22 +244,18 @@ RateTableResult calibrate_rate_table(const std::vector<Segment>& segments, const
     }
     const Eigen::MatrixXd& Ci = C[static_cast<std::size_t>(i)];
     const Eigen::Vector4d x = Ci.transpose() * y;
-    r.model.M.row(i) = x.head<3>().transpose();
-    r.model.b_rad_s(i) = x(3);
+    r.estimate.M.row(i) = x.head<3>().transpose();
+    r.estimate.bias_si(i) = x(3);
     const Eigen::Matrix4d cov = Ci.transpose() * var.asDiagonal() * Ci;  // sum_k C_k C_k^T var_ik
     for (int a = 0; a < 4; ++a) {
       for (int b = 0; b < 4; ++b) {
         const int ia = a < 3 ? 3 * i + a : 9 + i;
         const int ib = b < 3 ? 3 * i + b : 9 + i;
-        r.covariance(ia, ib) = cov(a, b);
+        r.estimate.covariance(ia, ib) = cov(a, b);
       }
     }
   }
-  r.decomposition = decompose(r.model.M);
-  r.A = r.model.M.inverse();
-  for (int p = 0; p < 9; ++p) r.sigma_M(p / 3, p % 3) = std::sqrt(std::max(0.0, r.covariance(p, p)));
-  for (int i = 0; i < 3; ++i) r.sigma_b_rad_s(i) = std::sqrt(std::max(0.0, r.covariance(9 + i, 9 + i)));
-  propagate_uncertainty(r.model.M, r.covariance, r.sigma_A, r.sigma_decomposition);
+  complete_estimate(r.estimate);
 
   int used = 0;
   bool have_noise = true;
@@ -299,7 +264,7 @@ RateTableResult calibrate_rate_table(const std::vector<Segment>& segments, const
     SegmentResidual& res = r.residuals[k];
     res.step = s.step;
     res.label = s.label;
-    res.residual_rad_s = s.mean_measured_rad_s - r.model.measure(s.omega_global_rad_s);
+    res.residual_rad_s = s.mean_measured_rad_s - (r.estimate.M * s.omega_global_rad_s + r.estimate.bias_si);
     res.sigma_rad_s = s.noise_var_rad2_s2.cwiseMax(0.0).cwiseSqrt();
     have_noise = have_noise && (s.noise_var_rad2_s2.array() > 0).all();
     if (res.used) {
@@ -318,17 +283,16 @@ RateTableResult calibrate_rate_table(const std::vector<Segment>& segments, const
         msg << "SUSPECT: the residuals on gyro " << kAxisNames[i] << " are inconsistent with the noise (chi2 "
             << r.chi2(i) << " for " << r.dof << " degrees of freedom, p = " << r.chi2_p_value(i)
             << "); a segment may be disturbed (bump, wrong step, temperature): look at the segment residuals";
-        r.notes.push_back(msg.str());
+        r.estimate.notes.push_back(msg.str());
       }
     }
   }
-  r.check = r.dof > 0 && have_noise
+  r.estimate.check = r.dof > 0 && have_noise
                 ? chi2_check_per_axis(r.chi2, r.dof, options.suspect_p_value, "the segments' noise")
                 : untested_check(r.dof > 0 ? "the segments have no noise estimate"
                                            : std::string(method_name(options.method)) + " uses each segment once (no redundancy); least-squares tests its residuals");
-  r.suspect = r.check.suspect;  // one flag: the exit code, the JSON and the report agree
   if (options.method != RateTableMethod::kLeastSquares && used < static_cast<int>(segments.size())) {
-    r.notes.push_back(std::to_string(static_cast<int>(segments.size()) - used) + " of " +
+    r.estimate.notes.push_back(std::to_string(static_cast<int>(segments.size()) - used) + " of " +
                       std::to_string(segments.size()) + " segments are not used by " + method_name(options.method) +
                       "; least-squares uses them all");
   }

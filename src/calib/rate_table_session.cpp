@@ -10,8 +10,8 @@ RateTableSession calibrate_rate_table_log(const io::GyroLog& log, const sim::Rat
                           : fit_segment_noise(log.rate_sensor_rad_s, s.segmentation.segments, log.sample_interval_s);
   assign_segment_noise(s.noise, log.sample_interval_s, s.segmentation.segments);
   s.result = calibrate_rate_table(s.segmentation.segments, options.calibration);
-  for (const auto& n : s.segmentation.notes) s.result.notes.push_back(n);
-  s.result.notes.push_back(options.segmentation.earth_rate
+  for (const auto& n : s.segmentation.notes) s.result.estimate.notes.push_back(n);
+  s.result.estimate.notes.push_back(options.segmentation.earth_rate
                                ? "Earth rate at the schedule's site is part of the reference rates"
                                : "Earth rate is not compensated (it is up to 15.04 deg/h of error in the reference)");
   return s;

@@ -37,13 +37,14 @@ RigidAlignmentResult solve_rigid_alignment(const std::vector<VectorObservation>&
   const Eigen::JacobiSVD<Eigen::Matrix3d> svd(B, Eigen::ComputeFullU | Eigen::ComputeFullV);
   const double d = svd.matrixU().determinant() * svd.matrixV().determinant();
   RigidAlignmentResult r;
-  r.R_sensor_ref = svd.matrixU() * Eigen::Vector3d(1.0, 1.0, d).asDiagonal() * svd.matrixV().transpose();
-  r.A = r.R_sensor_ref.transpose();
-  r.rotation_vector_rad = vector_from_rotation(r.R_sensor_ref);
-  r.decomposition = decompose(r.R_sensor_ref);
+  r.estimate.kind = SensorKind::kGyro;
+  r.estimate.provenance.method = "rigid";
+  r.estimate.provenance.tool_version = tool_version();
+  r.estimate.M = svd.matrixU() * Eigen::Vector3d(1.0, 1.0, d).asDiagonal() * svd.matrixV().transpose();
+  r.rotation_vector_rad = vector_from_rotation(r.estimate.M);
   Eigen::Matrix3d F = Eigen::Matrix3d::Zero();
   for (const auto& v : obs) {
-    const Eigen::Vector3d g = r.R_sensor_ref * v.reference;
+    const Eigen::Vector3d g = r.estimate.M * v.reference;
     F += (g.squaredNorm() * Eigen::Matrix3d::Identity() - g * g.transpose()) / (weighted ? v.sigma * v.sigma : 1.0);
     const Eigen::Vector3d res = v.measured - g;
     r.residuals.push_back(res);
@@ -57,10 +58,10 @@ RigidAlignmentResult solve_rigid_alignment(const std::vector<VectorObservation>&
     F_unit += Eigen::Matrix3d::Identity() - u * u.transpose();
   }
   const Eigen::Vector3d ev = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(F_unit).eigenvalues();
-  r.condition_number = ev(2) / ev(0);
-  r.check = weighted ? chi2_check(r.chi2, r.dof, o.suspect_p_value, "the angle random walk over each rotation")
+  r.estimate.condition_number = ev(2) / ev(0);
+  r.estimate.check = weighted ? chi2_check(r.chi2, r.dof, o.suspect_p_value, "the angle random walk over each rotation")
                      : untested_check("the observations have no noise estimate");
-  note_suspect(r.notes, r.check,
+  note_suspect(r.estimate.notes, r.estimate.check,
                "if the triad has scale or non-orthogonality errors, use the angle method (general M); otherwise a "
                "reference angle or axis may be wrong");
   if (weighted) {
@@ -73,18 +74,17 @@ RigidAlignmentResult solve_rigid_alignment(const std::vector<VectorObservation>&
       const int a = (i + 1) % 3, b = (i + 2) % 3;
       e(b, a) = 1.0;
       e(a, b) = -1.0;
-      const Eigen::Matrix3d dM = e * r.R_sensor_ref;
+      const Eigen::Matrix3d dM = e * r.estimate.M;
       for (int p = 0; p < 9; ++p) J(p, i) = dM(p / 3, p % 3);
     }
-    Eigen::Matrix<double, 12, 12> cov = Eigen::Matrix<double, 12, 12>::Zero();
-    cov.topLeftCorner<9, 9>() = J * r.covariance_rad2 * J.transpose();
-    for (int p = 0; p < 9; ++p) r.sigma_M(p / 3, p % 3) = std::sqrt(std::max(0.0, cov(p, p)));
-    propagate_uncertainty(r.R_sensor_ref, cov, r.sigma_A, r.sigma_decomposition);
+    r.estimate.covariance.topLeftCorner<9, 9>() = J * r.covariance_rad2 * J.transpose();
   } else {
-    r.notes.push_back("observations have no noise estimate: uncertainties are 0");
+    r.estimate.notes.push_back("observations have no noise estimate: uncertainties are 0");
   }
-  r.notes.push_back("assumes an orthonormal, unit-scale triad (factory calibrated); scale and non-orthogonality "
+  r.estimate.notes.push_back("assumes an orthonormal, unit-scale triad (factory calibrated); scale and non-orthogonality "
                     "errors end up in the residuals");
+  complete_estimate(r.estimate);
+  r.estimate.A = r.estimate.M.transpose();  // exact inverse of a rotation
   return r;
 }
 

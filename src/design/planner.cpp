@@ -315,13 +315,13 @@ Verification verify_plan(const Plan& plan, const GyroNoise& noise, int runs, con
       log.line.push_back(log.line.size() + 2);
     });
     const calib::RateTableResult r = calib::calibrate_rate_table_log(log, plan.schedule, session_options).result;
-    const std::vector<double> a = angle_values(r.decomposition);
+    const std::vector<double> a = angle_values(r.estimate.decomposition);
     for (std::size_t k = 0; k < n_angles; ++k) {
       sum[k] += a[k];
       sum_sq[k] += a[k] * a[k];
     }
-    sum_M += r.model.M;
-    sum_sq_M += r.model.M.cwiseProduct(r.model.M);
+    sum_M += r.estimate.M;
+    sum_sq_M += r.estimate.M.cwiseProduct(r.estimate.M);
     if (progress) progress(run);
   }
   // Sample standard deviation (N - 1).
@@ -332,7 +332,7 @@ Verification verify_plan(const Plan& plan, const GyroNoise& noise, int runs, con
   for (int i = 0; i < 3; ++i) {
     for (int j = 0; j < 3; ++j) v.observed_sigma_M(i, j) = spread(sum_M(i, j), sum_sq_M(i, j));
   }
-  v.predicted_sigma_angle_rad = angle_values(plan.prediction.sigma_decomposition);
+  v.predicted_sigma_angle_rad = angle_values(plan.prediction.estimate.sigma_decomposition);
   double worst = -1.0;
   for (std::size_t k = 0; k < n_angles; ++k) {
     v.observed_sigma_angle_rad.push_back(spread(sum[k], sum_sq[k]));

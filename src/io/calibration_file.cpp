@@ -2,6 +2,7 @@
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <stdexcept>
 
 #include "imualign/core/errors.hpp"
 #include "imualign/core/units.hpp"
@@ -10,9 +11,15 @@
 namespace imualign::io {
 namespace {
 
-Json vec_dps(const Eigen::Vector3d& v_rad_s) { return to_json(Eigen::Vector3d(v_rad_s * units::kDegPerRad)); }
+constexpr const char* kFormat = "imualign-calibration";
 
-Json sigma_decomposition_to_json(const calib::DecompositionSigma& s) {
+bool is_gyro(SensorKind k) { return k == SensorKind::kGyro; }
+// Bias in the file's unit: deg/s for the gyro (as in versions 1 and 2), m/s^2 for the accelerometer.
+double bias_scale(SensorKind k) { return is_gyro(k) ? units::kDegPerRad : 1.0; }
+std::string bias_key(SensorKind k) { return is_gyro(k) ? "bias_dps" : "bias_m_s2"; }
+std::string covariance_key(SensorKind k) { return is_gyro(k) ? "covariance_M_bias_rad_s" : "covariance_M_bias_m_s2"; }
+
+Json sigma_decomposition_to_json(const DecompositionSigma& s) {
   Json j;
   j["scale"] = to_json(s.scale);
   j["scale_error_ppm"] = to_json(Eigen::Vector3d(s.scale * 1e6));
@@ -27,140 +34,64 @@ Json sigma_decomposition_to_json(const calib::DecompositionSigma& s) {
   return j;
 }
 
-// The fields every calibration file has (docs/formats.md): format, model, M, A, bias, sigmas.
-Json calibration_header(const std::string& method, const TriadModel& model, const Eigen::Matrix3d& sigma_M,
-                        const Eigen::Matrix3d& sigma_A, const Eigen::Vector3d& sigma_b_rad_s,
-                        const calib::DecompositionSigma& sigma_decomposition) {
-  Json j;
-  j["format"] = "imualign-calibration";
-  j["version"] = kCalibrationFormatVersion;
-  j["created_by"] = "imualign 0.1.0";
-  j["sensor"] = "gyro";
-  j["method"] = method;
-  j["model"] = "G = M * omega_global + b;  omega_global = A * (G - b),  A = M^-1";
-  j["units"] = {{"M", "dimensionless (sensor output per unit global rate)"},
-                {"A", "dimensionless"},
-                {"bias", "deg/s"},
-                {"angles", "deg"},
-                {"rates", "deg/s"}};
-  write_model(j, model);
-  j["sigma"] = {{"M", to_json(sigma_M)}, {"A", to_json(sigma_A)}, {"bias_dps", vec_dps(sigma_b_rad_s)}};
-  j["sigma_decomposition"] = sigma_decomposition_to_json(sigma_decomposition);
-  return j;
-}
-
-Json vec_deg(const Eigen::Vector3d& v_rad) { return vec_dps(v_rad); }  // rad -> deg, as rad/s -> deg/s
-
-Json inputs_to_json(const std::vector<InputDigest>& inputs) {
-  Json in = Json::object();
-  for (const auto& d : inputs) in[d.role] = {{"path", d.path}, {"sha256", d.sha256}};
-  return in;
-}
-
-// One entry per rotation of the angle / rigid methods (all angles in deg).
-Json rotations_to_json(const std::vector<calib::AngleRotation>& rotations, const std::vector<Eigen::Vector3d>& residual_rad,
-                       const std::vector<Eigen::Vector3d>& sigma_rad) {
+template <int N>
+Json matrix_to_json(const Eigen::Matrix<double, N, N>& m) {
   Json out = Json::array();
-  for (std::size_t k = 0; k < rotations.size(); ++k) {
-    const calib::AngleRotation& r = rotations[k];
-    out.push_back({{"label", r.label},
-                   {"t_begin_s", r.t_begin_s},
-                   {"t_end_s", r.t_end_s},
-                   {"reference_deg", vec_deg(r.reference_rad)},
-                   {"integrated_deg", vec_deg(r.integrated_rad)},
-                   {"residual_deg", vec_deg(residual_rad[k])},
-                   {"sigma_deg", vec_deg(sigma_rad[k])},
-                   {"noncommutativity_deg", units::rad_to_deg(r.noncommutativity_rad)},
-                   {"quadrature_bound_deg", units::rad_to_deg(r.quadrature_bound_rad)},
-                   {"edge_bound_deg", units::rad_to_deg(r.edge_bound_rad)}});
+  for (int r = 0; r < N; ++r) {
+    Json row = Json::array();
+    for (int c = 0; c < N; ++c) row.push_back(m(r, c));
+    out.push_back(row);
   }
   return out;
 }
 
-}  // namespace
-
-Json calibration_to_json(const calib::RateTableSession& session, const std::vector<InputDigest>& inputs) {
-  const calib::RateTableResult& r = session.result;
-  Json j = calibration_header(calib::method_name(r.method), r.model, r.sigma_M, r.sigma_A, r.sigma_b_rad_s,
-                              r.sigma_decomposition);
-  j["condition_number"] = r.condition_number;
-  j["chi2"] = to_json(r.chi2);
-  j["dof"] = r.dof;
-  j["chi2_p_value"] = to_json(r.chi2_p_value);
-  j["suspect"] = r.suspect;
-  j["residual_check"] = residual_check_to_json(r.check);
-  const calib::SegmentNoiseFit& nf = session.noise;
-  j["noise"] = {{"model", "sigma^2(tau) = q/tau^2 + w/tau + f + r*tau per axis, fitted to the segments' Allan variance"},
-                {"arw_deg_rthr", to_json(Eigen::Vector3d(nf.w.cwiseSqrt() * units::kDegPerRad * 60.0))},
-                {"floor_deg_h", to_json(Eigen::Vector3d(nf.f.cwiseSqrt() * units::kDegPerRad * 3600.0))},
-                {"q_rad2", to_json(nf.q)},
-                {"r_rad2_s3", to_json(nf.r)}};
-  j["time_offset_s"] = session.segmentation.time_offset_s;
-  Json segs = Json::array();
-  for (std::size_t k = 0; k < session.segmentation.segments.size(); ++k) {
-    const calib::Segment& s = session.segmentation.segments[k];
-    const calib::SegmentResidual& res = r.residuals[k];
-    segs.push_back({{"step", s.step + 1},
-                    {"label", s.label},
-                    {"t_begin_s", s.t_begin_s},
-                    {"t_end_s", s.t_end_s},
-                    {"samples", s.count},
-                    {"used", res.used},
-                    {"omega_global_dps", vec_dps(s.omega_global_rad_s)},
-                    {"mean_measured_dps", vec_dps(s.mean_measured_rad_s)},
-                    {"residual_dps", vec_dps(res.residual_rad_s)},
-                    {"sigma_dps", vec_dps(res.sigma_rad_s)}});
+template <int N>
+Eigen::Matrix<double, N, N> matrix_from_json(const JsonFields& f, const std::string& key) {
+  const Json& v = f.child(key);
+  const auto bad = [&] {
+    f.fail(key, "expected a " + std::to_string(N) + "x" + std::to_string(N) + " matrix as an array of " +
+                    std::to_string(N) + " rows of " + std::to_string(N) + " finite numbers");
+  };
+  if (!v.is_array() || v.size() != static_cast<std::size_t>(N)) bad();
+  Eigen::Matrix<double, N, N> out;
+  for (std::size_t r = 0; r < static_cast<std::size_t>(N); ++r) {
+    if (!v[r].is_array() || v[r].size() != static_cast<std::size_t>(N)) bad();
+    for (std::size_t c = 0; c < static_cast<std::size_t>(N); ++c) {
+      if (!v[r][c].is_number()) bad();
+      out(static_cast<int>(r), static_cast<int>(c)) = v[r][c].get<double>();
+    }
   }
-  j["segments"] = segs;
-  j["inputs"] = inputs_to_json(inputs);
-  j["notes"] = r.notes;
-  return j;
-}
-
-Json angle_calibration_to_json(const calib::AngleMethodResult& r, const std::vector<calib::AngleRotation>& rotations,
-                               const std::vector<InputDigest>& inputs) {
-  Json j = calibration_header("angle", r.model, r.sigma_M, r.sigma_A, r.sigma_b_rad_s, r.sigma_decomposition);
-  j["condition_number"] = r.condition_number;
-  j["chi2"] = to_json(r.chi2);
-  j["dof"] = r.dof;
-  j["suspect"] = r.check.suspect;
-  j["residual_check"] = residual_check_to_json(r.check);
-  std::vector<Eigen::Vector3d> res, sig;
-  for (const auto& x : r.residuals) {
-    res.push_back(x.residual_rad);
-    sig.push_back(x.sigma_rad);
+  if (!out.allFinite()) bad();
+  const double scale = out.cwiseAbs().maxCoeff();
+  if (!((out - out.transpose()).cwiseAbs().maxCoeff() <= 1e-9 * scale)) f.fail(key, "is not symmetric");
+  for (int i = 0; i < N; ++i) {
+    if (out(i, i) < 0) f.fail(key, "has a negative variance on its diagonal");
   }
-  j["rotations"] = rotations_to_json(rotations, res, sig);
-  j["max_noncommutativity_deg"] = units::rad_to_deg(r.max_noncommutativity_rad);
-  j["inputs"] = inputs_to_json(inputs);
-  j["notes"] = r.notes;
-  return j;
+  return out;
 }
 
-Json rigid_calibration_to_json(const calib::RigidAlignmentResult& r, const Eigen::Vector3d& bias_rad_s,
-                               const Eigen::Vector3d& sigma_bias_rad_s, const std::vector<calib::AngleRotation>& rotations,
-                               const std::vector<InputDigest>& inputs) {
-  TriadModel model;
-  model.M = r.R_sensor_ref;
-  model.b_rad_s = bias_rad_s;
-  Json j = calibration_header("rigid", model, r.sigma_M, r.sigma_A, sigma_bias_rad_s, r.sigma_decomposition);
-  j["rotation_vector_deg"] = vec_deg(r.rotation_vector_rad);
-  j["sigma"]["rotation_deg"] = vec_deg(r.sigma_delta_rad);
-  j["rotation_covariance_deg2"] = to_json(Eigen::Matrix3d(r.covariance_rad2 * units::kDegPerRad * units::kDegPerRad));
-  j["condition_number"] = r.condition_number;
-  j["chi2"] = r.chi2;
-  j["dof"] = r.dof;
-  j["suspect"] = r.check.suspect;
-  j["residual_check"] = residual_check_to_json(r.check);
-  std::vector<Eigen::Vector3d> sig;
-  for (const auto& x : rotations) sig.push_back(x.noise_var_rad2.cwiseMax(0.0).cwiseSqrt());
-  j["rotations"] = rotations_to_json(rotations, r.residuals, sig);
-  j["inputs"] = inputs_to_json(inputs);
-  j["notes"] = r.notes;
-  return j;
+Json provenance_to_json(const Provenance& p) {
+  Json in = Json::array();
+  for (const auto& d : p.inputs) in.push_back({{"role", d.role}, {"path", d.path}, {"sha256", d.sha256}});
+  return {{"method", p.method}, {"tool_version", p.tool_version}, {"inputs", in}};
 }
 
-namespace {
+Provenance provenance_from_json(const JsonFields& parent, const std::string& where) {
+  Provenance p;
+  if (!parent.has("provenance")) return p;
+  const JsonFields f(parent.child("provenance"), parent.file(), where + ".provenance");
+  p.method = f.string_or("method", "");
+  p.tool_version = f.string_or("tool_version", "");
+  if (f.has("inputs")) {
+    const Json& in = f.child("inputs");
+    if (!in.is_array()) f.fail("inputs", "expected an array of {role, path, sha256}");
+    for (std::size_t k = 0; k < in.size(); ++k) {
+      const JsonFields d(in[k], f.file(), f.path("inputs") + "[" + std::to_string(k) + "]");
+      p.inputs.push_back({d.string("role"), d.string("path"), d.string_or("sha256", "")});
+    }
+  }
+  return p;
+}
 
 void check_inverse(const JsonFields& f, const Eigen::Matrix3d& M) {
   if (!f.has("A")) return;
@@ -170,51 +101,290 @@ void check_inverse(const JsonFields& f, const Eigen::Matrix3d& M) {
   }
 }
 
-}  // namespace
-
-CalibrationFile calibration_from_json(const Json& j, const std::string& path) {
-  CalibrationFile c;
-  c.version = check_format(j, path, "imualign-calibration", kCalibrationFormatVersion);
-  const JsonFields f(j, path, "");
-  c.method = f.string_or("method", "");
-  c.model = read_model(j, path);
+void check_invertible(const JsonFields& f, const Eigen::Matrix3d& M) {
+  TriadModel m;
+  m.M = M;
   try {
-    (void)make_correction(c.model);
+    (void)make_correction(m);
   } catch (const GeometryError& e) {
     f.fail("M", e.what());
   }
-  check_inverse(f, c.model.M);
-  if (c.version >= 2 && f.has("accel")) {
-    const JsonFields a(f.child("accel"), path, "accel");
-    AccelModel m;
-    m.M = a.matrix3("M");
-    m.b_m_s2 = a.vector3("bias_m_s2");
-    check_inverse(a, m.M);
-    c.accel = m;
+}
+
+ResidualCheck check_from_json(const JsonFields& f, const std::string& where) {
+  ResidualCheck c = untested_check("not stated in the file");
+  if (f.has("residual_check")) {
+    const JsonFields r(f.child("residual_check"), f.file(), where + ".residual_check");
+    const auto boolean = [&](const std::string& key, bool fallback) {
+      if (!r.has(key)) return fallback;
+      if (!r.child(key).is_boolean()) r.fail(key, "expected true or false");
+      return r.child(key).get<bool>();
+    };
+    c.tested = boolean("tested", false);
+    c.chi2 = r.number_or("chi2", 0.0);
+    c.dof = static_cast<int>(r.number_or("dof", 0.0));
+    c.p_value = r.number_or("p_value", 1.0);
+    c.suspect = boolean("suspect", false);
+    c.summary = r.string_or("summary", "");
   }
+  if (f.has("suspect")) {
+    if (!f.child("suspect").is_boolean()) f.fail("suspect", "expected true or false");
+    c.suspect = c.suspect || f.child("suspect").get<bool>();
+  }
+  return c;
+}
+
+std::vector<std::string> notes_from_json(const JsonFields& f) {
+  std::vector<std::string> out;
+  if (!f.has("notes")) return out;
+  const Json& n = f.child("notes");
+  if (!n.is_array()) f.fail("notes", "expected an array of strings");
+  for (const auto& s : n) {
+    if (!s.is_string()) f.fail("notes", "expected an array of strings");
+    out.push_back(s.get<std::string>());
+  }
+  return out;
+}
+
+const char* model_text(SensorKind k) {
+  return is_gyro(k) ? "G = M * omega + K_ga * f + b;  omega = A * (G - b - K_ga * f),  A = M^-1 (K_ga: gyro_g_sensitivity, 0 if absent)"
+                    : "a_measured = M * f + b;  f = A * (a_measured - b),  A = M^-1";
+}
+
+void refuse_temperature(const JsonFields& f) {
+  if (f.has("temperature")) {
+    f.fail("temperature", "is reserved for temperature terms (bias and scale against temperature, issue 15), which this "
+                          "build does not read yet; remove the key or use a build that supports it");
+  }
+}
+
+// Version 1 and 2 gyro file (top level) into a gyro estimate.
+TriadEstimate gyro_from_v1(const Json& j, const std::string& file, int version) {
+  const JsonFields f(j, file, "");
+  TriadEstimate e;
+  e.kind = SensorKind::kGyro;
+  const TriadModel m = read_model(j, file);
+  check_invertible(f, m.M);
+  check_inverse(f, m.M);
+  e.M = m.M;
+  e.bias_si = m.b_rad_s;
+  if (f.has("sigma")) {
+    const JsonFields s(f.child("sigma"), file, "sigma");
+    if (s.has("M")) {
+      const Eigen::Matrix3d sm = s.matrix3("M");
+      for (int p = 0; p < 9; ++p) e.covariance(p, p) = sm(p / 3, p % 3) * sm(p / 3, p % 3);
+    }
+    if (s.has("bias_dps")) {
+      const Eigen::Vector3d sb = s.vector3("bias_dps") * units::kRadPerDeg;
+      for (int i = 0; i < 3; ++i) e.covariance(9 + i, 9 + i) = sb(i) * sb(i);
+    }
+  }
+  e.condition_number = f.has("condition_number") && f.child("condition_number").is_number() ? f.number("condition_number") : 0.0;
+  e.check = check_from_json(f, "");
+  e.notes = notes_from_json(f);
+  e.notes.push_back("read from a version-" + std::to_string(version) +
+                    " file: the covariance holds only the variances of M and b (their sigmas)");
+  e.provenance.method = f.string_or("method", "");
+  e.provenance.tool_version = f.string_or("created_by", "");
+  if (f.has("inputs") && f.child("inputs").is_object()) {
+    for (const auto& [role, v] : f.child("inputs").items()) {
+      const JsonFields d(v, file, "inputs." + role);
+      e.provenance.inputs.push_back({role, d.string_or("path", ""), d.string_or("sha256", "")});
+    }
+  }
+  complete_estimate(e);
+  return e;
+}
+
+}  // namespace
+
+Json triad_estimate_to_json(const TriadEstimate& e, const Json& extras) {
+  const double bs = bias_scale(e.kind);
+  const std::string bk = bias_key(e.kind);
+  Json j;
+  j["sensor"] = sensor_kind_name(e.kind);
+  j["model"] = model_text(e.kind);
+  j["method"] = e.provenance.method;
+  j["units"] = {{"M", "dimensionless (sensor output per unit input in the frame)"},
+                {"A", "dimensionless"},
+                {bk, is_gyro(e.kind) ? "deg/s" : "m/s^2"},
+                {covariance_key(e.kind), std::string("M (row-major, dimensionless) then bias (") + si_unit(e.kind) + ")"},
+                {"angles", "deg"}};
+  j["M"] = to_json(e.M);
+  j["A"] = to_json(e.A);
+  j[bk] = to_json(Eigen::Vector3d(e.bias_si * bs));
+  j["sigma"] = {{"M", to_json(e.sigma_M)}, {"A", to_json(e.sigma_A)}, {bk, to_json(Eigen::Vector3d(e.sigma_bias_si * bs))}};
+  j[covariance_key(e.kind)] = matrix_to_json<12>(e.covariance);
+  j["decomposition"] = decomposition_to_json(e.decomposition);
+  j["sigma_decomposition"] = sigma_decomposition_to_json(e.sigma_decomposition);
+  j["condition_number"] = e.condition_number;
+  j["residual_check"] = residual_check_to_json(e.check);
+  j["suspect"] = e.check.suspect;
+  j["notes"] = e.notes;
+  j["provenance"] = provenance_to_json(e.provenance);
+  if (!extras.is_object()) throw std::logic_error("calibration extras must be a JSON object");
+  for (const auto& [k, v] : extras.items()) {
+    if (j.contains(k) || k == "temperature") throw std::logic_error("calibration extras redefine the key '" + k + "'");
+    j[k] = v;
+  }
+  return j;
+}
+
+TriadEstimate triad_estimate_from_json(const Json& block, const std::string& file, const std::string& where,
+                                       SensorKind kind) {
+  if (!block.is_object()) throw InputError(file, 0, 0, where + ": expected an object");
+  const JsonFields f(block, file, where);
+  refuse_temperature(f);
+  const std::string sensor = f.string_or("sensor", sensor_kind_name(kind));
+  if (sensor != sensor_kind_name(kind)) {
+    f.fail("sensor", std::string("expected \"") + sensor_kind_name(kind) + "\" in this block, found \"" + sensor + "\"");
+  }
+  if (kind == SensorKind::kAccelerometer && f.has("bias_dps")) f.fail("bias_dps", "an accelerometer bias is in m/s^2: bias_m_s2");
+  if (kind == SensorKind::kGyro && f.has("bias_m_s2")) f.fail("bias_m_s2", "a gyro bias is in deg/s: bias_dps");
+  TriadEstimate e;
+  e.kind = kind;
+  e.M = f.matrix3("M");
+  check_invertible(f, e.M);
+  check_inverse(f, e.M);
+  e.bias_si = f.vector3(bias_key(kind)) / bias_scale(kind);
+  if (f.has(covariance_key(kind))) e.covariance = matrix_from_json<12>(f, covariance_key(kind));
+  e.condition_number = f.number_or("condition_number", 0.0);
+  e.check = check_from_json(f, where);
+  e.notes = notes_from_json(f);
+  e.provenance = provenance_from_json(f, where);
+  if (e.provenance.method.empty()) e.provenance.method = f.string_or("method", "");
+  try {
+    complete_estimate(e);
+  } catch (const GeometryError& err) {
+    f.fail("M", err.what());
+  }
+  return e;
+}
+
+Json imu_calibration_to_json(const ImuCalibration& c, const CalibrationExtras& extras) {
+  if (!c.gyro && !c.accel) throw std::logic_error("a calibration file needs a gyro or an accelerometer estimate");
+  if (c.gyro_g_sensitivity && !(c.gyro && c.accel)) {
+    throw std::logic_error("a gyro g-sensitivity needs both a gyro and an accelerometer estimate");
+  }
+  Json j;
+  j["format"] = kFormat;
+  j["version"] = kCalibrationFormatVersion;
+  j["created_by"] = std::string("imualign ") + tool_version();
+  j["frame"] = c.frame;
+  j["suspect"] = c.suspect();
+  if (c.gyro) j["gyro"] = triad_estimate_to_json(*c.gyro, extras.gyro);
+  if (c.accel) j["accelerometer"] = triad_estimate_to_json(*c.accel, extras.accel);
+  if (c.gyro_g_sensitivity) {
+    const GSensitivity& g = *c.gyro_g_sensitivity;
+    Eigen::Matrix3d sigma;
+    for (int p = 0; p < 9; ++p) sigma(p / 3, p % 3) = std::sqrt(std::max(0.0, g.covariance(p, p)));
+    j["gyro_g_sensitivity"] = {
+        {"model", "the gyro reads K_ga * f more (f: corrected specific force, m/s^2)"},
+        {"units", {{"K_ga_rad_s_per_m_s2", "rad/s per m/s^2"}, {"covariance_K_ga", "K_ga row-major, (rad/s per m/s^2)^2"}}},
+        {"K_ga_rad_s_per_m_s2", to_json(g.K_ga_rad_s_per_m_s2)},
+        {"sigma_K_ga_rad_s_per_m_s2", to_json(sigma)},
+        {"covariance_K_ga", matrix_to_json<9>(g.covariance)},
+        {"provenance", provenance_to_json(g.provenance)}};
+  }
+  if (!extras.top.is_object()) throw std::logic_error("calibration extras must be a JSON object");
+  for (const auto& [k, v] : extras.top.items()) {
+    if (j.contains(k) || k == "temperature") throw std::logic_error("calibration extras redefine the key '" + k + "'");
+    j[k] = v;
+  }
+  return j;
+}
+
+int calibration_file_version(const Json& j, const std::string& file) {
+  return check_format(j, file, kFormat, kCalibrationFormatVersion);
+}
+
+ImuCalibration imu_calibration_from_json(const Json& j, const std::string& file) {
+  const int version = calibration_file_version(j, file);
+  const JsonFields f(j, file, "");
+  ImuCalibration c;
+  if (version < 3) {
+    c.gyro = gyro_from_v1(j, file, version);
+    if (version >= 2 && f.has("accel")) {
+      const JsonFields a(f.child("accel"), file, "accel");
+      TriadEstimate e;
+      e.kind = SensorKind::kAccelerometer;
+      e.M = a.matrix3("M");
+      check_invertible(a, e.M);
+      check_inverse(a, e.M);
+      e.bias_si = a.vector3("bias_m_s2");
+      e.provenance.method = c.gyro->provenance.method;
+      e.notes.push_back("read from a version-2 file: no covariance");
+      complete_estimate(e);
+      c.accel = e;
+    }
+    return c;
+  }
+  refuse_temperature(f);
+  c.frame = f.string_or("frame", "global");
+  if (c.frame.empty()) f.fail("frame", "must name the frame the estimates map into");
+  if (f.has("gyro")) c.gyro = triad_estimate_from_json(f.child("gyro"), file, "gyro", SensorKind::kGyro);
+  if (f.has("accelerometer")) {
+    c.accel = triad_estimate_from_json(f.child("accelerometer"), file, "accelerometer", SensorKind::kAccelerometer);
+  }
+  if (f.has("accel")) f.fail("accel", "version 3 names this block \"accelerometer\"");
+  if (!c.gyro && !c.accel) f.fail("gyro", "missing: a version-3 file holds a gyro block, an accelerometer block or both");
+  if (f.has("gyro_g_sensitivity")) {
+    const JsonFields g(f.child("gyro_g_sensitivity"), file, "gyro_g_sensitivity");
+    if (!c.gyro || !c.accel) {
+      f.fail("gyro_g_sensitivity", "needs both a gyro and an accelerometer block (it is applied to the corrected "
+                                   "specific force)");
+    }
+    GSensitivity s;
+    s.K_ga_rad_s_per_m_s2 = g.matrix3("K_ga_rad_s_per_m_s2");
+    if (g.has("covariance_K_ga")) s.covariance = matrix_from_json<9>(g, "covariance_K_ga");
+    s.provenance = provenance_from_json(g, "gyro_g_sensitivity");
+    c.gyro_g_sensitivity = s;
+  }
+  return c;
+}
+
+ImuCalibration read_imu_calibration(const std::string& path) {
+  return imu_calibration_from_json(read_json_file(path), path);
+}
+
+CalibrationFile calibration_from_json(const Json& j, const std::string& path) {
+  const ImuCalibration imu = imu_calibration_from_json(j, path);
+  CalibrationFile c;
+  c.version = calibration_file_version(j, path);
+  if (!imu.gyro) {
+    throw InputError(path, 0, 0, "gyro: missing: this command needs a gyro calibration (the file holds only an accelerometer)");
+  }
+  c.method = imu.gyro->provenance.method;
+  c.model = imu.gyro->model();
+  if (imu.accel) c.accel = AccelModel{imu.accel->M, imu.accel->bias_si};
   return c;
 }
 
 CalibrationFile read_calibration_file(const std::string& path) { return calibration_from_json(read_json_file(path), path); }
 
-Json calibration_file_to_json(const CalibrationFile& c) {
-  Json j;
-  j["format"] = "imualign-calibration";
-  j["version"] = kCalibrationFormatVersion;
-  j["created_by"] = "imualign 0.1.0";
-  j["sensor"] = c.accel ? "imu" : "gyro";
-  j["method"] = c.method;
-  j["model"] = "G = M * omega_global + b;  omega_global = A * (G - b),  A = M^-1";
-  write_model(j, c.model);
+ImuCalibration imu_calibration_from_models(const CalibrationFile& c) {
+  ImuCalibration imu;
+  TriadEstimate g;
+  g.kind = SensorKind::kGyro;
+  g.M = c.model.M;
+  g.bias_si = c.model.b_rad_s;
+  g.provenance.method = c.method.empty() ? "external" : c.method;
+  g.provenance.tool_version = tool_version();
+  g.check = untested_check("built outside imualign's calibration methods");
+  g.notes.push_back("model given directly (no covariance)");
+  complete_estimate(g);
+  imu.gyro = g;
   if (c.accel) {
-    const Eigen::Matrix3d A = c.accel->M.inverse();
-    j["accel"] = {{"model", "a_measured = M * a_global + b;  a_global = A * (a_measured - b)"},
-                  {"M", to_json(c.accel->M)},
-                  {"A", to_json(A)},
-                  {"bias_m_s2", to_json(c.accel->b_m_s2)},
-                  {"decomposition", decomposition_to_json(decompose(c.accel->M))}};
+    TriadEstimate a = g;
+    a.kind = SensorKind::kAccelerometer;
+    a.M = c.accel->M;
+    a.bias_si = c.accel->b_m_s2;
+    complete_estimate(a);
+    imu.accel = a;
   }
-  return j;
+  return imu;
 }
+
+Json calibration_file_to_json(const CalibrationFile& c) { return imu_calibration_to_json(imu_calibration_from_models(c)); }
 
 }  // namespace imualign::io

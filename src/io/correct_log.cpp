@@ -200,19 +200,94 @@ CorrectLogStats stream_log(const std::string& path, OnBlock&& on_row_block, std:
 
 }  // namespace
 
+AccelColumns find_accel_columns(const std::vector<std::string>& columns, double g, const std::string& file,
+                                std::size_t header_line) {
+  AccelColumns out;
+  int found = 0;
+  for (const auto& [suffix, scale] : {std::pair{std::string("_m_s2"), 1.0}, std::pair{std::string("_g"), g}}) {
+    int n = 0;
+    std::array<std::size_t, 3> cols{};
+    for (int i = 0; i < 3; ++i) {
+      const std::string name = std::string("accel_") + "xyz"[i] + suffix;
+      for (std::size_t c = 0; c < columns.size(); ++c) {
+        if (columns[c] == name) {
+          cols[static_cast<std::size_t>(i)] = c;
+          ++n;
+          break;
+        }
+      }
+    }
+    if (n == 0) continue;
+    if (n != 3) {
+      throw InputError(file, header_line, 0, "header: the accelerometer columns accel_{x,y,z}" + suffix +
+                                                 " are incomplete: give all three or none");
+    }
+    if (found > 0) throw InputError(file, header_line, 0, "header: accelerometer columns in two units (_m_s2 and _g)");
+    ++found;
+    out.present = true;
+    out.columns = cols;
+    out.to_m_s2 = scale;
+  }
+  return out;
+}
+
 CorrectLogStats correct_log(const std::string& input_path, const std::string& output_path, const Correction& correction,
                             const CorrectLogOptions& options) {
-  if (!correction.A.allFinite() || !correction.b_rad_s.allFinite()) {
+  ImuCorrection c;
+  c.gyro = correction;
+  c.pass_accel = true;
+  return correct_imu_log(input_path, output_path, c, options);
+}
+
+CorrectLogStats correct_imu_log(const std::string& input_path, const std::string& output_path,
+                                const ImuCorrection& correction, const CorrectLogOptions& options) {
+  const auto finite = [](const std::optional<Correction>& c) { return !c || (c->A.allFinite() && c->b_rad_s.allFinite()); };
+  if (!finite(correction.gyro) || !finite(correction.accel) || !correction.K_ga_rad_s_per_m_s2.allFinite()) {
     throw std::invalid_argument("correction has non-finite entries");
   }
+  if (!correction.gyro && !correction.accel) throw std::invalid_argument("correction has neither a gyro nor an accelerometer");
   AtomicFile out(output_path);
   std::string preamble, header_line;
   GyroLogLayout layout;
-  Eigen::Vector3d b_file;  // bias in the file's unit
+  AccelColumns acc;
+  Eigen::Vector3d b_file = Eigen::Vector3d::Zero(), ba_file = Eigen::Vector3d::Zero();  // biases in the file's units
+  Eigen::Matrix3d K_file = Eigen::Matrix3d::Zero();  // gyro unit per accelerometer unit
+  const bool do_gyro = correction.gyro.has_value();
+  bool do_accel = false;
   std::uint64_t bytes_out = 0;
   const int decimals = options.decimals;
+  std::vector<int> slot;  // output slot of each column (0-2 gyro, 3-5 accelerometer), -1: copied
   auto on_header = [&](const GyroLogLayout& l) {
-    b_file = correction.b_rad_s / l.to_rad_s();
+    acc = find_accel_columns(l.columns, correction.standard_gravity_m_s2, input_path, l.header_line);
+    if (correction.accel && !acc.present) {
+      throw InputError(input_path, l.header_line, 0,
+                       "header: the calibration corrects the accelerometer but the log has no accelerometer columns "
+                       "(accel_{x,y,z}_m_s2 or _g)");
+    }
+    if (acc.present && !correction.accel && !correction.pass_accel) {
+      throw InputError(input_path, l.header_line, 0,
+                       "header: the log has accelerometer columns but the calibration has no accelerometer block; "
+                       "give --gyro-only to copy them uncorrected, or combine an accelerometer calibration into the "
+                       "file (imualign combine)");
+    }
+    if (!do_gyro && !correction.pass_gyro) {
+      throw InputError(input_path, l.header_line, 0,
+                       "header: the log has gyro columns but the calibration has no gyro block; give --accel-only to "
+                       "copy them uncorrected, or combine a gyro calibration into the file (imualign combine)");
+    }
+    do_accel = correction.accel.has_value();
+    if (do_gyro) b_file = correction.gyro->b_rad_s / l.to_rad_s();
+    if (do_accel) {
+      ba_file = correction.accel->b_rad_s / acc.to_m_s2;
+      if (do_gyro) K_file = correction.K_ga_rad_s_per_m_s2 * (acc.to_m_s2 / l.to_rad_s());
+    }
+    slot.assign(l.columns.size(), -1);
+    if (do_gyro) {
+      for (int i = 0; i < 3; ++i) slot[l.gyro_columns[static_cast<std::size_t>(i)]] = i;
+    }
+    if (do_accel) {
+      for (int i = 0; i < 3; ++i) slot[acc.columns[static_cast<std::size_t>(i)]] = 3 + i;
+    }
     if (!options.provenance.empty()) preamble += "# " + options.provenance + "\n";
     preamble += header_line;
     out.write(preamble);
@@ -227,9 +302,25 @@ CorrectLogStats correct_log(const std::string& input_path, const std::string& ou
     std::size_t first_line = 0;
     std::exception_ptr error;
   };
+  const auto overflow = [&](RowParser& rp, std::size_t line, const char* p, const std::array<std::size_t, 6>& cols, int n) {
+    std::size_t worst = cols[0];
+    double big = -1.0;
+    for (int i = 0; i < n; ++i) {
+      const double v = std::fabs(rp.number(cols[static_cast<std::size_t>(i)], line, p));
+      if (v > big) {
+        big = v;
+        worst = cols[static_cast<std::size_t>(i)];
+      }
+    }
+    throw InputError(input_path, line, static_cast<std::size_t>(rp.begin[worst] - p) + 1,
+                     "column '" + layout.columns[worst] +
+                         "': the correction of this row overflows (the corrected value is not a finite double); the "
+                         "sample is out of any sensor's range: fix or remove the row");
+  };
   const auto process = [&](RowParser& rp, const char* p, const char* stop, std::size_t line, Range& r) {
     const std::size_t tcol = layout.t_column;
     const std::size_t gx = layout.gyro_columns[0], gy = layout.gyro_columns[1], gz = layout.gyro_columns[2];
+    const std::size_t ax = acc.columns[0], ay = acc.columns[1], az = acc.columns[2];
     r.used = 0;
     r.rows = 0;
     r.first_line = line + 1;
@@ -245,16 +336,31 @@ CorrectLogStats correct_log(const std::string& input_path, const std::string& ou
       const double t = rp.number(tcol, line, p);
       rp.check_time(t, line, static_cast<std::size_t>(rp.begin[tcol] - p) + 1);
       if (r.rows == 0) r.first_t = t;
-      const Eigen::Vector3d g(rp.number(gx, line, p), rp.number(gy, line, p), rp.number(gz, line, p));
-      const Eigen::Vector3d w = correction.A * (g - b_file);  // (E15)
-      // Copy the row with the three gyro fields replaced.
-      const std::size_t need = static_cast<std::size_t>(content_end - p) + 3 * 40 + 2;
+      Eigen::Matrix<double, 6, 1> outv = Eigen::Matrix<double, 6, 1>::Zero();
+      Eigen::Vector3d f = Eigen::Vector3d::Zero();
+      if (do_accel) {
+        const Eigen::Vector3d a(rp.number(ax, line, p), rp.number(ay, line, p), rp.number(az, line, p));
+        f = correction.accel->A * (a - ba_file);  // f = A_a (a - b_a)
+        if (!f.allFinite()) overflow(rp, line, p, {ax, ay, az, 0, 0, 0}, 3);
+        outv.tail<3>() = f;
+      }
+      if (do_gyro) {
+        const Eigen::Vector3d g(rp.number(gx, line, p), rp.number(gy, line, p), rp.number(gz, line, p));
+        const Eigen::Vector3d w =
+            do_accel ? Eigen::Vector3d(correction.gyro->A * (g - b_file - K_file * f))  // w_c = A_g (w - b_g - K_ga f)
+                     : Eigen::Vector3d(correction.gyro->A * (g - b_file));                 // (E15)
+        if (!w.allFinite()) overflow(rp, line, p, {gx, gy, gz, ax, ay, az}, do_accel ? 6 : 3);
+        outv.head<3>() = w;
+      }
+      // Copy the row with the corrected fields replaced.
+      const std::size_t need = static_cast<std::size_t>(content_end - p) + 6 * 40 + 2;
       if (r.buf.size() - r.used < need) r.buf.resize(2 * r.buf.size() + need);
       char* o = r.buf.data() + r.used;
       for (std::size_t c = 0; c < rp.ncols; ++c) {
         if (c > 0) *o++ = ',';
-        if (c == gx || c == gy || c == gz) {
-          o = format_fixed(o, w(c == gx ? 0 : c == gy ? 1 : 2), decimals);
+        const int k = slot[c];
+        if (k >= 0) {
+          o = format_fixed(o, outv(k), decimals);
         } else {
           const std::size_t len = static_cast<std::size_t>(rp.end[c] - rp.begin[c]);
           std::memcpy(o, rp.begin[c], len);

@@ -358,22 +358,24 @@ std::string render_html(const ReportData& data) {
 CalibrationSection calibration_section(const calib::RateTableResult& r) {
   CalibrationSection c;
   c.method = calib::method_name(r.method);
-  c.M = r.model.M;
-  c.A = r.A;
-  c.bias_rad_s = r.model.b_rad_s;
-  c.decomposition = r.decomposition;
-  c.sigma = r.sigma_decomposition;
+  c.M = r.estimate.M;
+  c.A = r.estimate.A;
+  c.bias_rad_s = r.estimate.bias_si;
+  c.decomposition = r.estimate.decomposition;
+  c.sigma = r.estimate.sigma_decomposition;
   c.residuals = r.residuals;
   c.chi2 = r.chi2;
   c.dof = r.dof;
-  c.suspect = r.suspect;
-  c.check_summary = r.check.summary;
-  c.notes = r.notes;
+  c.suspect = r.suspect();
+  c.check_summary = r.estimate.check.summary;
+  c.notes = r.estimate.notes;
   return c;
 }
 
-CalibrationSection calibration_section_from_json(const io::Json& j, const std::string& file) {
-  const io::CalibrationFile cal = io::calibration_from_json(j, file);
+CalibrationSection calibration_section_from_json(const io::Json& top, const std::string& file) {
+  const io::CalibrationFile cal = io::calibration_from_json(top, file);
+  // Version 3 keeps the gyro's details in its block (io/calibration_file.hpp).
+  const io::Json& j = top.contains("gyro") && top["gyro"].is_object() ? top["gyro"] : top;
   CalibrationSection c;
   c.method = cal.method;
   c.M = cal.model.M;

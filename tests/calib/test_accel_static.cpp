@@ -122,7 +122,7 @@ TEST(Ferraris, LeastSquaresOnTheSameSessionAgreesWithSixPosition) {
   calib::FerrarisOptions fo;
   fo.sample_rate_hz = 204.8;
   const auto f = calib::ferraris_calibration(reg, fo);
-  EXPECT_LT((six.M_a - f.K_a * f.R_a).cwiseAbs().maxCoeff(), 1e-9 * 214.0);
+  EXPECT_LT((six.estimate.M - f.K_a * f.R_a).cwiseAbs().maxCoeff(), 1e-9 * 214.0);
   // Least squares needs >= 9 poses: six faces are refused with the reason.
   o.method = calib::AccelMethod::kLeastSquares;
   try {
@@ -133,8 +133,8 @@ TEST(Ferraris, LeastSquaresOnTheSameSessionAgreesWithSixPosition) {
   }
   // With the minimum relaxed to the 6 faces' information it still cannot see 9 parameters
   // from 6 norms; print the six-position scale for the docs.
-  std::printf("six-position on annotated_session: scale (counts per m/s^2) %.6f %.6f %.6f\n", six.decomposition.scale(0),
-              six.decomposition.scale(1), six.decomposition.scale(2));
+  std::printf("six-position on annotated_session: scale (counts per m/s^2) %.6f %.6f %.6f\n", six.estimate.decomposition.scale(0),
+              six.estimate.decomposition.scale(1), six.estimate.decomposition.scale(2));
 }
 
 class EveryStaticMethod : public ::testing::TestWithParam<calib::AccelMethod> {};
@@ -157,17 +157,17 @@ TEST_P(EveryStaticMethod, RecoversSimulatedTruthWithinReportedSigma100Seeds) {
     ao.method = GetParam();
     ao.gravity_m_s2 = o.gravity_m_s2;
     const auto r = calib::calibrate_accel_static(holds(sim, labels), ao);
-    z.add(r.M_a, o.M_accel, r.sigma_M);
-    z.add(r.b_a_m_s2, o.b_accel_m_s2, r.sigma_b_m_s2);
+    z.add(r.estimate.M, o.M_accel, r.estimate.sigma_M);
+    z.add(r.estimate.bias_si, o.b_accel_m_s2, r.estimate.sigma_bias_si);
     if (GetParam() == calib::AccelMethod::kLeastSquares) {
-      EXPECT_LT(std::fabs(r.M_a(1, 0)) + std::fabs(r.M_a(2, 0)) + std::fabs(r.M_a(2, 1)), 1e-12);  // frame convention
-      ASSERT_TRUE(r.check.tested);
-      EXPECT_GT(r.condition_number, 1.0);
-      suspect += r.check.suspect;
-      chi2 += r.check.chi2;
-      dof += r.check.dof;
+      EXPECT_LT(std::fabs(r.estimate.M(1, 0)) + std::fabs(r.estimate.M(2, 0)) + std::fabs(r.estimate.M(2, 1)), 1e-12);  // frame convention
+      ASSERT_TRUE(r.estimate.check.tested);
+      EXPECT_GT(r.estimate.condition_number, 1.0);
+      suspect += r.estimate.check.suspect;
+      chi2 += r.estimate.check.chi2;
+      dof += r.estimate.check.dof;
     } else {
-      EXPECT_FALSE(r.check.tested) << "an exact fit has nothing to test";
+      EXPECT_FALSE(r.estimate.check.tested) << "an exact fit has nothing to test";
     }
   }
   if (GetParam() == calib::AccelMethod::kLeastSquares) {
@@ -192,8 +192,8 @@ TEST_P(EveryStaticMethod, NoiseFreeTruthIsExact) {
   ao.method = GetParam();
   ao.gravity_m_s2 = o.gravity_m_s2;
   const auto r = calib::calibrate_accel_static(holds(sim, labels), ao);
-  EXPECT_LT((r.M_a - o.M_accel).cwiseAbs().maxCoeff(), 1e-9);
-  EXPECT_LT((r.b_a_m_s2 - o.b_accel_m_s2).cwiseAbs().maxCoeff(), 1e-8);
+  EXPECT_LT((r.estimate.M - o.M_accel).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_LT((r.estimate.bias_si - o.b_accel_m_s2).cwiseAbs().maxCoeff(), 1e-8);
 }
 
 TEST_P(EveryStaticMethod, RefusesTooFewPoses) {
@@ -215,15 +215,15 @@ TEST(AccelStatic, APoseThatMovedIsFlaggedSuspectUnlessTheModelErrorCoversIt) {
   auto poses = holds(sim::simulate_imu_poses(o));
   calib::AccelStaticOptions ao;
   ao.gravity_m_s2 = o.gravity_m_s2;
-  EXPECT_FALSE(calib::calibrate_accel_static(poses, ao).check.suspect);
+  EXPECT_FALSE(calib::calibrate_accel_static(poses, ao).estimate.check.suspect);
   poses[4].mean_accel_m_s2 *= 1.003;  // 0.03 m/s^2 on |f| (a bump, a lean); pose-mean noise 0.0014 m/s^2
   const auto r = calib::calibrate_accel_static(poses, ao);
-  EXPECT_TRUE(r.check.suspect) << r.check.summary;
-  EXPECT_THAT(r.notes.back(), HasSubstr("or a pose was not still"));
+  EXPECT_TRUE(r.estimate.check.suspect) << r.estimate.check.summary;
+  EXPECT_THAT(r.estimate.notes.back(), HasSubstr("or a pose was not still"));
   ao.model_error_m_s2 = 0.03;
   const auto accepted = calib::calibrate_accel_static(poses, ao);
-  EXPECT_FALSE(accepted.check.suspect) << accepted.check.summary;
-  EXPECT_THAT(accepted.check.summary, HasSubstr("and a model error of 0.03 m/s^2"));
+  EXPECT_FALSE(accepted.estimate.check.suspect) << accepted.estimate.check.summary;
+  EXPECT_THAT(accepted.estimate.check.summary, HasSubstr("and a model error of 0.03 m/s^2"));
 }
 
 INSTANTIATE_TEST_SUITE_P(Accel, EveryStaticMethod,

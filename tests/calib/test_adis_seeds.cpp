@@ -39,8 +39,8 @@ Eigen::VectorXd angles(const MisalignmentDecomposition& d, const Eigen::Matrix3d
 
 Eigen::VectorXd sigmas(const calib::RateTableResult& r) {
   Eigen::VectorXd v(15);
-  v << r.sigma_decomposition.axis_to_frame_rad, r.sigma_decomposition.axis_to_axis_rad,
-      Eigen::Map<const Eigen::Matrix<double, 9, 1>>(r.sigma_M.data());
+  v << r.estimate.sigma_decomposition.axis_to_frame_rad, r.estimate.sigma_decomposition.axis_to_axis_rad,
+      Eigen::Map<const Eigen::Matrix<double, 9, 1>>(r.estimate.sigma_M.data());
   return v;
 }
 
@@ -69,7 +69,7 @@ TEST(AdisClass, TwoHundredSeedsErrorBoundAndCalibratedSigma) {
     const auto log = test::simulate_log(schedule, o);
     const auto a = calib::calibrate_rate_table_log(log, schedule);
     const auto b = calib::calibrate_rate_table_log(log, schedule, from_terms);
-    const Eigen::VectorXd err = angles(a.result.decomposition, a.result.model.M) - angles(truth, o.truth.M);
+    const Eigen::VectorXd err = angles(a.result.estimate.decomposition, a.result.estimate.M) - angles(truth, o.truth.M);
     worst_rad = std::max(worst_rad, err.head<3>().cwiseAbs().maxCoeff());
     log_noise.add(err, sigmas(a.result));
     term_noise.add(err, sigmas(b.result));

@@ -62,8 +62,8 @@ TEST(AngleMethod, NoiseFreeTurnsGiveMExactly) {
   o.estimate_bias = true;
   const auto r = calib::calibrate_angles(rot, o);
   // Fixed-axis turns with a smooth rate: trapezoid error below 1e-7 of the angle.
-  EXPECT_LT((r.model.M - g.M).cwiseAbs().maxCoeff(), 2e-7);
-  EXPECT_LT((r.model.b_rad_s - g.b_rad_s).cwiseAbs().maxCoeff(), 1e-7);
+  EXPECT_LT((r.estimate.M - g.M).cwiseAbs().maxCoeff(), 2e-7);
+  EXPECT_LT((r.estimate.bias_si - g.b_rad_s).cwiseAbs().maxCoeff(), 1e-7);
   for (const auto& t : rot) {
     EXPECT_LT(t.noncommutativity_rad, 1e-9) << "fixed axis";
     EXPECT_GT(t.quadrature_bound_rad, 0.0);
@@ -80,10 +80,10 @@ TEST(AngleMethod, RecoversTruthWithinReportedSigma100Seeds) {
     calib::AngleMethodOptions o;
     o.estimate_bias = true;
     const auto r = calib::calibrate_angles(rot, o);
-    z.add(r.model.M, g.M, r.sigma_M);
-    z.add(r.model.b_rad_s, g.b_rad_s, r.sigma_b_rad_s);
-    ASSERT_TRUE(r.check.tested);
-    suspect += r.check.suspect;
+    z.add(r.estimate.M, g.M, r.estimate.sigma_M);
+    z.add(r.estimate.bias_si, g.b_rad_s, r.estimate.sigma_bias_si);
+    ASSERT_TRUE(r.estimate.check.tested);
+    suspect += r.estimate.check.suspect;
     chi2 += r.chi2.sum();
     dof += 3 * r.dof;
   }
@@ -100,12 +100,12 @@ TEST(AngleMethod, AWrongReferenceAngleIsFlaggedSuspect) {
   auto rot = turns(g, 0.002, 7, kXYZ);
   calib::AngleMethodOptions o;
   o.estimate_bias = true;
-  EXPECT_FALSE(calib::calibrate_angles(rot, o).check.suspect);
+  EXPECT_FALSE(calib::calibrate_angles(rot, o).estimate.check.suspect);
   rot[2].reference_rad *= 92.0 / 90.0;  // the stop was at 92 deg, the table says 90 (1 sigma of a turn: 0.2 deg)
   const auto r = calib::calibrate_angles(rot, o);
-  EXPECT_TRUE(r.check.suspect) << r.check.summary;
-  EXPECT_THAT(r.check.summary, HasSubstr("on axis y"));
-  EXPECT_THAT(r.notes.front(), HasSubstr("SUSPECT: chi2"));
+  EXPECT_TRUE(r.estimate.check.suspect) << r.estimate.check.summary;
+  EXPECT_THAT(r.estimate.check.summary, HasSubstr("on axis y"));
+  EXPECT_THAT(r.estimate.notes.front(), HasSubstr("SUSPECT: chi2"));
 }
 
 TEST(AngleMethod, RefusesCoplanarAxesAndTooFewRotations) {
@@ -129,8 +129,8 @@ TEST(RigidAlignment, ExactFromTwoAxesWithoutNoise) {
     obs.push_back({r.label, r.integrated_rad, r.reference_rad, 0.0});
   }
   const auto r = calib::solve_rigid_alignment({obs[0], obs[2]});  // one turn about x, one about y
-  EXPECT_LT((r.R_sensor_ref - g.M).cwiseAbs().maxCoeff(), 1e-9);
-  EXPECT_NEAR(r.R_sensor_ref.determinant(), 1.0, 1e-12);
+  EXPECT_LT((r.R_sensor_ref() - g.M).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_NEAR(r.R_sensor_ref().determinant(), 1.0, 1e-12);
 }
 
 TEST(RigidAlignment, RecoversRotationWithinReportedSigma100Seeds) {
@@ -144,12 +144,12 @@ TEST(RigidAlignment, RecoversRotationWithinReportedSigma100Seeds) {
       obs.push_back({r.label, r.integrated_rad, r.reference_rad, std::sqrt(r.noise_var_rad2(0))});
     }
     const auto r = calib::solve_rigid_alignment(obs);
-    const Eigen::Vector3d delta = vector_from_rotation(g.M * r.R_sensor_ref.transpose());  // R_true = exp(delta) R
+    const Eigen::Vector3d delta = vector_from_rotation(g.M * r.R_sensor_ref().transpose());  // R_true = exp(delta) R
     chi2 += delta.dot(r.covariance_rad2.inverse() * delta);
     res_chi2 += r.chi2;
     res_dof += r.dof;
-    suspect += r.check.suspect;
-    EXPECT_NEAR(r.condition_number, 1.0, 1e-9) << "three perpendicular axes: information 2 I";
+    suspect += r.estimate.check.suspect;
+    EXPECT_NEAR(r.estimate.condition_number, 1.0, 1e-9) << "three perpendicular axes: information 2 I";
   }
   EXPECT_GT(chi2 / 100.0, 3.0 * 0.75);  // chi^2 with 3 degrees of freedom per seed
   EXPECT_LT(chi2 / 100.0, 3.0 * 1.3);
@@ -168,9 +168,9 @@ TEST(RigidAlignment, AScaleErrorTheRigidModelCannotFitIsFlaggedSuspect) {
       obs.push_back({r.label, r.integrated_rad, r.reference_rad, std::sqrt(r.noise_var_rad2(0))});
     }
     const auto r = calib::solve_rigid_alignment(obs);
-    EXPECT_EQ(r.check.suspect, scale != 1.0) << r.check.summary;
-    if (r.check.suspect) {
-      EXPECT_THAT(r.notes, ::testing::Contains(HasSubstr("use the angle method")));
+    EXPECT_EQ(r.estimate.check.suspect, scale != 1.0) << r.estimate.check.summary;
+    if (r.estimate.check.suspect) {
+      EXPECT_THAT(r.estimate.notes, ::testing::Contains(HasSubstr("use the angle method")));
     }
   }
 }
@@ -205,5 +205,5 @@ TEST(RigidAlignment, ArticleSymmetricAssumptionGivesTheWrongCorrection) {
   EXPECT_LT((with_cross - omega_x).norm(), 1e-15);
   // Wahba from the same two columns is exact as well.
   const auto r = calib::solve_rigid_alignment({{"y", M.col(1), Eigen::Vector3d::UnitY(), 0.0}, {"z", M.col(2), Eigen::Vector3d::UnitZ(), 0.0}});
-  EXPECT_LT((r.R_sensor_ref - M).cwiseAbs().maxCoeff(), 1e-15);
+  EXPECT_LT((r.R_sensor_ref() - M).cwiseAbs().maxCoeff(), 1e-15);
 }

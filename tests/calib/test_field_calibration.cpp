@@ -28,15 +28,15 @@ TEST(FieldCalibration, RecoversSimulatedTruthWithinReportedSigma100Seeds) {
     fo.accel.gravity_m_s2 = o.gravity_m_s2;
     const auto r = calib::field_calibrate(sim.log, fo);
     ASSERT_EQ(r.statics.intervals.size(), 20u) << "seed " << seed;
-    za.add(r.accel.M_a, o.M_accel, r.accel.sigma_M);
-    za.add(r.accel.b_a_m_s2, o.b_accel_m_s2, r.accel.sigma_b_m_s2);
-    zg.add(r.gyro.model.M, o.gyro.M, r.gyro.sigma_M);
-    zb.add(r.gyro.model.b_rad_s, o.gyro.b_rad_s, r.gyro.sigma_b_rad_s);
-    ASSERT_TRUE(r.accel.check.tested && r.gyro.check.tested);
-    suspect_accel += r.accel.check.suspect;
-    suspect_gyro += r.gyro.check.suspect;
-    chi2_gyro += r.gyro.check.chi2;
-    dof_gyro += r.gyro.check.dof;
+    za.add(r.accel.estimate.M, o.M_accel, r.accel.estimate.sigma_M);
+    za.add(r.accel.estimate.bias_si, o.b_accel_m_s2, r.accel.estimate.sigma_bias_si);
+    zg.add(r.gyro.estimate.M, o.gyro.M, r.gyro.estimate.sigma_M);
+    zb.add(r.gyro.estimate.bias_si, o.gyro.b_rad_s, r.gyro.estimate.sigma_bias_si);
+    ASSERT_TRUE(r.accel.estimate.check.tested && r.gyro.estimate.check.tested);
+    suspect_accel += r.accel.estimate.check.suspect;
+    suspect_gyro += r.gyro.estimate.check.suspect;
+    chi2_gyro += r.gyro.estimate.check.chi2;
+    dof_gyro += r.gyro.estimate.check.dof;
   }
   std::printf("field residual checks, 100 seeds: gyro chi2/dof %.3f, suspect accel %d, gyro %d\n", chi2_gyro / dof_gyro,
               suspect_accel, suspect_gyro);
@@ -74,7 +74,7 @@ TEST(FieldCalibration, NoWorseThanImuTkOnTheT265Log) {
                                                     Tg * Kg.asDiagonal(), Bg, 9.8016);
   const auto raw = calib::evaluate_field_calibration(log, r.statics.intervals, Eigen::Matrix3d::Identity(),
                                                      Eigen::Vector3d::Zero(), Eigen::Matrix3d::Identity(),
-                                                     r.gyro.model.b_rad_s, 9.8016);
+                                                     r.gyro.estimate.bias_si, 9.8016);
   std::printf("t265 over %zu static intervals (multiplier %g):\n", r.statics.intervals.size(), r.statics.threshold_multiplier);
   std::printf("  %-10s rms(|a|-g) %.6f m/s^2  gravity-direction error rms %.4f deg, max %.4f deg\n", "imualign",
               r.metrics.rms_norm_error_m_s2, units::rad_to_deg(r.metrics.rms_direction_error_rad),
@@ -93,15 +93,15 @@ TEST(FieldCalibration, AShockDuringAMoveIsFlaggedSuspect) {
   auto sim = sim::simulate_imu_poses(o);
   calib::FieldCalibrationOptions fo;
   fo.accel.gravity_m_s2 = o.gravity_m_s2;
-  EXPECT_FALSE(calib::field_calibrate(sim.log, fo).gyro.check.suspect);
+  EXPECT_FALSE(calib::field_calibrate(sim.log, fo).gyro.estimate.check.suspect);
   // A knock during the move after pose 10: 0.1 rad/s on x for 0.1 s (0.6 deg of false rotation).
   const std::size_t i0 = sim.hold_first[10] + sim.hold_count[10] + 20;
   for (std::size_t i = i0; i < i0 + 10; ++i) sim.log.gyro_rad_s[i].x() += 0.1;
   const auto r = calib::field_calibrate(sim.log, fo);
-  EXPECT_TRUE(r.gyro.check.suspect) << r.gyro.check.summary;
-  EXPECT_THAT(r.gyro.notes.back(), HasSubstr("a move may hold a shock"));
+  EXPECT_TRUE(r.gyro.estimate.check.suspect) << r.gyro.estimate.check.summary;
+  EXPECT_THAT(r.gyro.estimate.notes.back(), HasSubstr("a move may hold a shock"));
   fo.model_error_rad = units::deg_to_rad(1.0);
-  EXPECT_FALSE(calib::field_calibrate(sim.log, fo).gyro.check.suspect) << "accepted as model error";
+  EXPECT_FALSE(calib::field_calibrate(sim.log, fo).gyro.estimate.check.suspect) << "accepted as model error";
 }
 
 TEST(FieldCalibration, RefusesTooFewPoses) {

@@ -50,9 +50,9 @@ TEST_P(EveryMethod, RecoversNoiseFreeTruthTo1e9) {
   calib::RateTableSessionOptions opt;
   opt.calibration.method = GetParam();
   const auto s = calib::calibrate_rate_table_log(log, schedule, opt);
-  EXPECT_LT((s.result.model.M - o.truth.M).cwiseAbs().maxCoeff(), 1e-9);
-  EXPECT_LT((s.result.model.b_rad_s - o.truth.b_rad_s).cwiseAbs().maxCoeff(), 1e-9);
-  EXPECT_LT((s.result.A * o.truth.M - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_LT((s.result.estimate.M - o.truth.M).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_LT((s.result.estimate.bias_si - o.truth.b_rad_s).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_LT((s.result.estimate.A * o.truth.M - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff(), 1e-9);
   for (const auto& r : s.result.residuals) EXPECT_LT(r.residual_rad_s.norm(), 1e-9) << r.label;
 }
 
@@ -67,13 +67,13 @@ TEST_P(EveryMethod, RecoversWithEarthRateCompensated) {
   opt.calibration.method = GetParam();
   opt.segmentation.earth_rate = true;
   const auto s = calib::calibrate_rate_table_log(log, schedule, opt);
-  EXPECT_LT((s.result.model.M - o.truth.M).cwiseAbs().maxCoeff(), 1e-9);
-  EXPECT_LT((s.result.model.b_rad_s - o.truth.b_rad_s).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_LT((s.result.estimate.M - o.truth.M).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_LT((s.result.estimate.bias_si - o.truth.b_rad_s).cwiseAbs().maxCoeff(), 1e-9);
   // Without compensation the same data gives errors of the order of Earth rate / table rate.
   opt.segmentation.earth_rate = false;
   const auto u = calib::calibrate_rate_table_log(log, schedule, opt);
-  const double err = std::max((u.result.model.M - o.truth.M).cwiseAbs().maxCoeff(),
-                              (u.result.model.b_rad_s - o.truth.b_rad_s).cwiseAbs().maxCoeff() / units::dps_to_rad_s(100));
+  const double err = std::max((u.result.estimate.M - o.truth.M).cwiseAbs().maxCoeff(),
+                              (u.result.estimate.bias_si - o.truth.b_rad_s).cwiseAbs().maxCoeff() / units::dps_to_rad_s(100));
   EXPECT_GT(err, 1e-6);
 }
 
@@ -100,8 +100,8 @@ TEST(RateTable, ArticleColumnMethodIsExactOnAxisAlignedRates) {
   calib::RateTableOptions o;
   o.method = RateTableMethod::kSingleAxis;
   const auto r = calib::calibrate_rate_table(segs, o);
-  for (int j = 0; j < 3; ++j) EXPECT_LT((r.model.M.col(j) - segs[static_cast<std::size_t>(j)].mean_measured_rad_s / w).norm(), 1e-15);
-  EXPECT_THAT(r.notes.front(), HasSubstr("bias is not estimated"));
+  for (int j = 0; j < 3; ++j) EXPECT_LT((r.estimate.M.col(j) - segs[static_cast<std::size_t>(j)].mean_measured_rad_s / w).norm(), 1e-15);
+  EXPECT_THAT(r.estimate.notes.front(), HasSubstr("bias is not estimated"));
 }
 
 TEST(RateTable, OppositePairsMatchArticleFormulas) {
@@ -124,8 +124,8 @@ TEST(RateTable, OppositePairsMatchArticleFormulas) {
   calib::RateTableOptions o;
   o.method = RateTableMethod::kOppositePairs;
   const auto r = calib::calibrate_rate_table(segs, o);
-  EXPECT_NEAR(r.model.M(0, 1), M(0, 1) + 1e-3 / (2 * w), 1e-15);
-  EXPECT_NEAR(r.model.b_rad_s(0), b(0) + 1e-3 / 6.0, 1e-15);  // mean of the three pair sums
+  EXPECT_NEAR(r.estimate.M(0, 1), M(0, 1) + 1e-3 / (2 * w), 1e-15);
+  EXPECT_NEAR(r.estimate.bias_si(0), b(0) + 1e-3 / 6.0, 1e-15);  // mean of the three pair sums
 }
 
 TEST(RateTable, LeastSquaresOnGeneralAxes) {
@@ -142,8 +142,8 @@ TEST(RateTable, LeastSquaresOnGeneralAxes) {
     segs.push_back(s);
   }
   const auto r = calib::calibrate_rate_table(segs);
-  EXPECT_LT((r.model.M - M).cwiseAbs().maxCoeff(), 1e-12);
-  EXPECT_LT((r.model.b_rad_s - b).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LT((r.estimate.M - M).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LT((r.estimate.bias_si - b).cwiseAbs().maxCoeff(), 1e-12);
   EXPECT_EQ(r.dof, 5);
 }
 
@@ -164,8 +164,8 @@ TEST(RateTable, CovarianceMatchesClosedFormForPairs) {
     calib::RateTableOptions o;
     o.method = method;
     const auto r = calib::calibrate_rate_table(segs, o);
-    EXPECT_NEAR(r.sigma_M(1, 2), std::sqrt(2 * v) / (2 * w), 1e-15);
-    EXPECT_NEAR(r.sigma_b_rad_s(0), std::sqrt(v / 6.0), 1e-15);
+    EXPECT_NEAR(r.estimate.sigma_M(1, 2), std::sqrt(2 * v) / (2 * w), 1e-15);
+    EXPECT_NEAR(r.estimate.sigma_bias_si(0), std::sqrt(v / 6.0), 1e-15);
   }
 }
 
@@ -217,7 +217,7 @@ TEST(RateTableDisturbances, TableAxisMisalignmentIsAbsorbedIntoM) {
   auto o = noise_free_truth();
   o.R_actual_commanded = rotation_from_vector(Eigen::Vector3d(0.002, -0.001, 0.003));
   const auto s = calib::calibrate_rate_table_log(test::simulate_log(schedule, o), schedule);
-  EXPECT_LT((s.result.model.M - o.truth.M * o.R_actual_commanded).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_LT((s.result.estimate.M - o.truth.M * o.R_actual_commanded).cwiseAbs().maxCoeff(), 1e-9);
 }
 
 TEST(RateTableDisturbances, VibrationAveragesOutOverWholeCycles) {
@@ -229,10 +229,10 @@ TEST(RateTableDisturbances, VibrationAveragesOutOverWholeCycles) {
   o.vibration_amplitude_rad_s = units::dps_to_rad_s(1.0) * Eigen::Vector3d(1.0, 0.5, 2.0);
   o.vibration_hz = 10.0;
   auto s = calib::calibrate_rate_table_log(test::simulate_log(schedule, o), schedule);
-  EXPECT_LT((s.result.model.M - o.truth.M).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_LT((s.result.estimate.M - o.truth.M).cwiseAbs().maxCoeff(), 1e-9);
   o.vibration_hz = 10.1;
   s = calib::calibrate_rate_table_log(test::simulate_log(schedule, o), schedule);
-  EXPECT_GT((s.result.model.M - o.truth.M).cwiseAbs().maxCoeff(), 1e-7);
+  EXPECT_GT((s.result.estimate.M - o.truth.M).cwiseAbs().maxCoeff(), 1e-7);
 }
 
 TEST(RateTableHonesty, DisturbedSegmentIsFlaggedSuspect) {
@@ -254,12 +254,12 @@ TEST(RateTableHonesty, DisturbedSegmentIsFlaggedSuspect) {
   std::normal_distribution<double> n(0, std::sqrt(v));
   for (auto& s : segs) s.mean_measured_rad_s += Eigen::Vector3d(n(rng), n(rng), n(rng));
   const auto clean = calib::calibrate_rate_table(segs);
-  EXPECT_FALSE(clean.suspect);
+  EXPECT_FALSE(clean.suspect());
   EXPECT_EQ(clean.dof, 8);
   segs[7].mean_measured_rad_s(1) += 20 * std::sqrt(v);
   const auto bumped = calib::calibrate_rate_table(segs);
-  EXPECT_TRUE(bumped.suspect);
+  EXPECT_TRUE(bumped.suspect());
   EXPECT_LT(bumped.chi2_p_value(1), 1e-3);
   EXPECT_GT(bumped.chi2_p_value(0), 1e-3);
-  EXPECT_THAT(bumped.notes.back(), HasSubstr("SUSPECT: the residuals on gyro y"));
+  EXPECT_THAT(bumped.estimate.notes.back(), HasSubstr("SUSPECT: the residuals on gyro y"));
 }

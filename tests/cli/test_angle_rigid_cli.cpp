@@ -79,7 +79,10 @@ io::Json session_calibration(const test::TempDir& dir, const TriadModel& truth, 
   }
   const io::CalibrationFile file = io::read_calibration_file(cal);  // what `apply` reads
   EXPECT_EQ(file.method, method);
-  const io::Json j = io::read_json_file(cal);
+  const io::Json top = io::read_json_file(cal);  // version 3: the estimate is the gyro block
+  EXPECT_EQ(top["version"].get<int>(), 3);
+  EXPECT_EQ(top["suspect"].get<bool>(), exit_code == 3);
+  const io::Json j = top["gyro"];
   EXPECT_EQ(j["suspect"].get<bool>(), exit_code == 3);
   EXPECT_EQ(j["residual_check"]["suspect"].get<bool>(), exit_code == 3);
   EXPECT_TRUE(j["residual_check"]["tested"].get<bool>());
@@ -111,7 +114,7 @@ TEST(CliAngleRigid, RigidMethodRecoversTheMountingRotationWithinReportedSigma) {
   Eigen::Vector3d est, sig;
   for (std::size_t i = 0; i < 3; ++i) {
     est(static_cast<Eigen::Index>(i)) = j["rotation_vector_deg"][i].get<double>() * std::numbers::pi / 180.0;
-    sig(static_cast<Eigen::Index>(i)) = j["sigma"]["rotation_deg"][i].get<double>() * std::numbers::pi / 180.0;
+    sig(static_cast<Eigen::Index>(i)) = j["sigma_rotation_deg"][i].get<double>() * std::numbers::pi / 180.0;
   }
   // Small error rotation delta with R_true = exp(delta) R: for these small angles the
   // rotation-vector difference equals delta to first order.

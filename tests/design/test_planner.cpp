@@ -129,12 +129,12 @@ TEST(Planner, PredictionMatchesTheOppositePairClosedForm) {
     for (int i = 0; i < 3; ++i) {
       for (int j = 0; j < 3; ++j) {
         const double expected = s / (std::sqrt(2.0) * o.table_rate_rad_s) / std::sqrt(reps);
-        EXPECT_NEAR(p.prediction.sigma_M(i, j), expected, 1e-9 * expected) << i << j;
+        EXPECT_NEAR(p.prediction.estimate.sigma_M(i, j), expected, 1e-9 * expected) << i << j;
       }
     }
     // The plan meets its purpose: no predicted angle sigma exceeds target / margin (the
     // axis-to-axis angles, which combine two elements, reach it: sqrt(2) sigma_M = s / w).
-    for (double sigma : angle_values(p.prediction.sigma_decomposition)) {
+    for (double sigma : angle_values(p.prediction.estimate.sigma_decomposition)) {
       EXPECT_LT(sigma, 1.01 * o.alignment_target_rad / o.noise_margin / std::sqrt(reps));
     }
     EXPECT_NEAR(p.total_time_s, sim::duration_s(p.schedule), 1e-12);
@@ -160,7 +160,7 @@ TEST(Planner, PredictionAgreesWithTwoHundredSimulatedCalibrations) {
     EXPECT_NEAR(ratio, 1.0, 0.15) << angle_names()[k];
   }
   for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j) EXPECT_NEAR(v.observed_sigma_M(i, j) / p.prediction.sigma_M(i, j), 1.0, 0.15) << i << j;
+    for (int j = 0; j < 3; ++j) EXPECT_NEAR(v.observed_sigma_M(i, j) / p.prediction.estimate.sigma_M(i, j), 1.0, 0.15) << i << j;
   }
   EXPECT_LE(std::fabs(v.worst_ratio - 1.0), 0.15) << v.worst_angle;
   GyroNoise curve;

@@ -103,7 +103,7 @@ TEST(ImuIntrinsics, ReaderErrorsNameLineAndKey) {
   EXPECT_THROW(io::parse_imu_chain_yaml(not_rotation, "c.yaml"), InputError);
 }
 
-TEST(CalibrationFile, ReadsVersionOneAndTwoAndRejectsThree) {
+TEST(CalibrationFile, ReadsVersionsOneToThreeAndRejectsFour) {
   test::TempDir dir;
   const io::CalibrationFile v1 = io::read_calibration_file(IMUALIGN_SOURCE_DIR "/tests/runtime/data/cal_v1.json");
   EXPECT_EQ(v1.version, 1);
@@ -115,25 +115,34 @@ TEST(CalibrationFile, ReadsVersionOneAndTwoAndRejectsThree) {
   a.M = compose(Eigen::Vector3d(1.001, 0.998, 1.0), Eigen::Vector3d(0.001, 0.0, -0.001),
                 rotation_from_vector(Eigen::Vector3d(0.01, 0.0, 0.02)));
   a.b_m_s2 = Eigen::Vector3d(0.05, -0.02, 0.1);
-  c.accel = a;
-  const std::string path = dir.write("cal_v2.json", io::dump(io::calibration_file_to_json(c)));
-  const io::CalibrationFile v2 = io::read_calibration_file(path);
+  // Version 2: the version-1 keys plus an "accel" block with M and bias_m_s2.
+  io::Json j2 = io::read_json_file(IMUALIGN_SOURCE_DIR "/tests/runtime/data/cal_v1.json");
+  j2["version"] = 2;
+  j2["accel"] = {{"M", io::to_json(a.M)}, {"bias_m_s2", io::to_json(a.b_m_s2)}};
+  const io::CalibrationFile v2 = io::calibration_from_json(j2, "v2.json");
   EXPECT_EQ(v2.version, 2);
-  EXPECT_LT((v2.model.M - v1.model.M).cwiseAbs().maxCoeff(), 1e-15);
-  EXPECT_LT((v2.model.b_rad_s - v1.model.b_rad_s).cwiseAbs().maxCoeff(), 1e-15);
   ASSERT_TRUE(v2.accel.has_value());
-  EXPECT_LT((v2.accel->M - a.M).cwiseAbs().maxCoeff(), 1e-15);
-  EXPECT_EQ(v2.accel->b_m_s2, a.b_m_s2);
+  EXPECT_EQ(v2.accel->M, a.M);
+
+  c.accel = a;
+  const std::string path = dir.write("cal_v3.json", io::dump(io::calibration_file_to_json(c)));
+  const io::CalibrationFile v3 = io::read_calibration_file(path);
+  EXPECT_EQ(v3.version, 3);
+  EXPECT_LT((v3.model.M - v1.model.M).cwiseAbs().maxCoeff(), 1e-15);
+  EXPECT_LT((v3.model.b_rad_s - v1.model.b_rad_s).cwiseAbs().maxCoeff(), 1e-15);
+  ASSERT_TRUE(v3.accel.has_value());
+  EXPECT_LT((v3.accel->M - a.M).cwiseAbs().maxCoeff(), 1e-15);
+  EXPECT_EQ(v3.accel->b_m_s2, a.b_m_s2);
 
   io::Json j = io::calibration_file_to_json(c);
+  j["version"] = 4;
+  EXPECT_THROW(io::calibration_from_json(j, "v4.json"), InputError);
   j["version"] = 3;
-  EXPECT_THROW(io::calibration_from_json(j, "v3.json"), InputError);
-  j["version"] = 2;
-  j["accel"]["A"][0][0] = 5.0;
+  j["accelerometer"]["A"][0][0] = 5.0;
   try {
     io::calibration_from_json(j, "edited.json");
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("accel.A: is not the inverse of M"));
+    EXPECT_THAT(e.what(), HasSubstr("accelerometer.A: is not the inverse of M"));
   }
 }

@@ -80,6 +80,14 @@ struct FerrarisResult {
 // Throws GeometryError when U_d or W is singular (a pose or rotation recorded twice).
 FerrarisResult ferraris_calibration(const FerrarisRegions& regions, const FerrarisOptions& options);
 
+// The Ferraris result as the project's IMU calibration (frame "fixture": the six poses'
+// axes): accelerometer M = K_a R_a, b = b_a; gyro M = K_g R_g, b = b_g (deg/s -> rad/s);
+// g-sensitivity K_ga (deg/s -> rad/s per m/s^2); covariances J C J^T from the 39x39
+// covariance (J by central differences). The raw inputs are taken as m/s^2 and deg/s
+// (imucal's calibrated units with gravity in m/s^2 and the rotation angle in deg): apply
+// the file to a log whose columns hold the same raw numbers under _m_s2 and _dps.
+ImuCalibration ferraris_imu_calibration(const FerrarisResult& r);
+
 // imu_tk's T K from (a_yz, a_zy, a_zx, s_x, s_y, s_z): T = [1 -a_yz a_zy; 0 1 -a_zx; 0 0 1].
 template <typename T>
 Eigen::Matrix<T, 3, 3> accel_tk_matrix(const T* p) {
@@ -103,33 +111,25 @@ struct PoseResidual {
 
 struct AccelCalibration {
   AccelMethod method = AccelMethod::kLeastSquares;
-  Eigen::Matrix3d M_a = Eigen::Matrix3d::Identity();      // a = M_a f + b_a
-  Eigen::Vector3d b_a_m_s2 = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d A_a = Eigen::Matrix3d::Identity();      // M_a^-1: f = A_a (a - b_a)
+  // a = M f + b (M dimensionless, bias in m/s^2), A = M^-1 (f = A (a - b)), covariance of
+  // (M row-major, b), sigmas, decomposition of M. check: least squares, chi2 of the
+  // gravity-norm residuals against each pose's own noise (not the inflated weights), dof
+  // = poses - 9; six-position: untested (an exact fit). condition_number: least squares,
+  // of the column-normalised weighted Jacobian.
+  TriadEstimate estimate;
   // imu_tk form of the same calibration (f = T K (a - b)); T has zeros below the
   // diagonal for least squares, and is general for six-position.
   Eigen::Matrix3d T = Eigen::Matrix3d::Identity();
   Eigen::Vector3d K = Eigen::Vector3d::Ones();
-  MisalignmentDecomposition decomposition;                  // of M_a
-  Eigen::Matrix<double, 12, 12> covariance = Eigen::Matrix<double, 12, 12>::Zero();  // (M_a row-major, b_a)
-  Eigen::Matrix3d sigma_M = Eigen::Matrix3d::Zero();
-  Eigen::Vector3d sigma_b_m_s2 = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d sigma_A = Eigen::Matrix3d::Zero();
-  DecompositionSigma sigma_decomposition;
   std::vector<PoseResidual> residuals;
   double chi2 = 0.0;  // least squares, with the fitting weights (noise plus any extra scatter: then = dof)
   int dof = 0;
-  // Least squares: chi2 of the gravity-norm residuals against each pose's own noise (not
-  // the inflated weights), dof = poses - 9; six-position: untested (an exact fit).
-  ResidualCheck check;
-  double condition_number = 0.0;  // least squares: of the column-normalised weighted Jacobian
   double rms_norm_error_m_s2 = 0.0;  // rms of |f_k| - g over the poses
   // Least squares: the 9 parameters (a_yz, a_zy, a_zx, s_x, s_y, s_z, b_x, b_y, b_z) and
   // the 1-sigma of each pose's |f| used as its weight (noise plus any extra scatter).
   Eigen::Matrix<double, 9, 1> parameters = Eigen::Matrix<double, 9, 1>::Zero();
   std::vector<double> pose_sigma_m_s2;
-  std::vector<std::string> notes;
-  Eigen::Vector3d calibrate(const Eigen::Vector3d& a_m_s2) const { return A_a * (a_m_s2 - b_a_m_s2); }
+  Eigen::Vector3d calibrate(const Eigen::Vector3d& a_m_s2) const { return estimate.A * (a_m_s2 - estimate.bias_si); }
 };
 
 struct AccelStaticOptions {
@@ -161,5 +161,13 @@ void update_accel_residuals(AccelCalibration& r, const std::vector<StaticInterva
 void update_accel_check(AccelCalibration& r, double suspect_p_value, double model_error_m_s2);
 
 AccelCalibration calibrate_accel_static(const std::vector<StaticInterval>& poses, const AccelStaticOptions& options = {});
+
+// The path `imualign calibrate-accel --log` takes: detect the static poses of an IMU log
+// (static_detection.hpp, default options), check them (saturation, motion), calibrate.
+struct AccelStaticSession {
+  StaticDetection statics;
+  AccelCalibration result;
+};
+AccelStaticSession calibrate_accel_log(const io::ImuLog& log, const AccelStaticOptions& options = {});
 
 }  // namespace imualign::calib

@@ -61,21 +61,14 @@ struct AngleResidual {
 };
 
 struct AngleMethodResult {
-  TriadModel model;
-  Eigen::Matrix3d A = Eigen::Matrix3d::Identity();
-  MisalignmentDecomposition decomposition;
-  Eigen::Matrix<double, 12, 12> covariance = Eigen::Matrix<double, 12, 12>::Zero();  // (M row-major, b)
-  Eigen::Matrix3d sigma_M = Eigen::Matrix3d::Zero();
-  Eigen::Vector3d sigma_b_rad_s = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d sigma_A = Eigen::Matrix3d::Zero();
-  DecompositionSigma sigma_decomposition;
-  double condition_number = 0.0;
+  // M, bias (rad/s; given or estimated), covariance of (M row-major, b), sigmas,
+  // decomposition, the condition number of the angle-normalised design matrix, the
+  // residual check (chi2 per channel against the rotations' angle random walk), notes.
+  TriadEstimate estimate;
   std::vector<AngleResidual> residuals;
   Eigen::Vector3d chi2 = Eigen::Vector3d::Zero();
   int dof = 0;
-  ResidualCheck check;  // chi2 per channel against the rotations' angle random walk
   double max_noncommutativity_rad = 0.0;
-  std::vector<std::string> notes;
 };
 
 // Throws GeometryError (naming the missing axis) when the rotations cannot determine M.

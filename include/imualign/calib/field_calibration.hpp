@@ -51,29 +51,22 @@ struct FieldCalibrationOptions {
 };
 
 struct GyroFieldCalibration {
-  TriadModel model;                                   // G = M_g omega + b_g (omega in the accelerometer body frame)
-  Eigen::Matrix3d A = Eigen::Matrix3d::Identity();    // M_g^-1 = T K
+  // G = M omega + b (omega in the accelerometer body frame, bias in rad/s), A = M^-1 =
+  // T K, covariance of (M row-major, b), sigmas, decomposition. condition_number: of the
+  // column-normalised Jacobian of the gyro stage. check: chi2 of the gravity-direction
+  // residuals against the noise predicted before the fit: per move and per component
+  // (u_k - u_k+1 has 2 degrees of freedom), the direction noise of both pose means
+  // (accelerometer noise / g) plus the gyro's angle random walk and bias uncertainty over
+  // the move; dof = 2 moves - parameters.
+  TriadEstimate estimate;
   Eigen::Matrix3d T = Eigen::Matrix3d::Identity();    // imu_tk form
   Eigen::Vector3d K = Eigen::Vector3d::Ones();
-  MisalignmentDecomposition decomposition;
-  Eigen::Matrix<double, 12, 12> covariance = Eigen::Matrix<double, 12, 12>::Zero();  // (M_g row-major, b_g)
-  Eigen::Matrix3d sigma_M = Eigen::Matrix3d::Zero();
-  Eigen::Vector3d sigma_b_rad_s = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d sigma_A = Eigen::Matrix3d::Zero();
-  DecompositionSigma sigma_decomposition;
   double initial_scale = 1.0;                         // the data-derived starting scale
   double residual_rms = 0.0;                          // rms of the gravity-direction residual components
   double residual_sigma = 0.0;                        // the same with dof correction (weight of the joint step)
   Eigen::Vector3d bias_var_rad2_s2 = Eigen::Vector3d::Zero();  // variance of the pooled static bias
   std::vector<double> parameters;                     // (yz, zy, zx, xz, xy, yx, sx, sy, sz[, bx, by, bz])
   int moves = 0;
-  double condition_number = 0.0;                      // of the column-normalised Jacobian of the gyro stage
-  // chi2 of the gravity-direction residuals against the noise predicted before the fit:
-  // per move and per component (u_k - u_k+1 has 2 degrees of freedom), the direction
-  // noise of both pose means (accelerometer noise / g) plus the gyro's angle random walk
-  // and bias uncertainty over the move; dof = 2 moves - parameters.
-  ResidualCheck check;
-  std::vector<std::string> notes;
 };
 
 // Quality on a log, for any calibration (ours or another tool's), over given intervals:

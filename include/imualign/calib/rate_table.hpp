@@ -15,6 +15,7 @@
 
 #include "imualign/calib/segment.hpp"
 #include "imualign/core/decomposition.hpp"
+#include "imualign/core/estimate.hpp"
 #include "imualign/core/residual_check.hpp"
 #include "imualign/core/sensor_model.hpp"
 
@@ -37,14 +38,7 @@ struct RateTableOptions {
   double suspect_p_value = kDefaultSuspectPValue;
 };
 
-// 1-sigma uncertainties of the decomposed terms (same layout as MisalignmentDecomposition).
-struct DecompositionSigma {
-  Eigen::Vector3d scale = Eigen::Vector3d::Zero();
-  Eigen::Vector3d axis_to_axis_rad = Eigen::Vector3d::Zero();
-  Eigen::Vector3d rotation_vector_rad = Eigen::Vector3d::Zero();
-  Eigen::Vector3d axis_to_frame_rad = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d phi_rad = Eigen::Matrix3d::Zero();
-};
+using imualign::DecompositionSigma;  // now in core/estimate.hpp
 
 struct SegmentResidual {
   int step = -1;
@@ -56,32 +50,21 @@ struct SegmentResidual {
 
 struct RateTableResult {
   RateTableMethod method = RateTableMethod::kLeastSquares;
-  TriadModel model;                      // estimated M and b
-  Eigen::Matrix3d A = Eigen::Matrix3d::Identity();  // M^-1
-  MisalignmentDecomposition decomposition;
-  Eigen::Matrix3d sigma_M = Eigen::Matrix3d::Zero();
-  Eigen::Vector3d sigma_b_rad_s = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d sigma_A = Eigen::Matrix3d::Zero();
-  DecompositionSigma sigma_decomposition;
-  // Covariance of the 12 parameters (M row-major, then b), from the segment noise.
-  Eigen::Matrix<double, 12, 12> covariance = Eigen::Matrix<double, 12, 12>::Zero();
-  double condition_number = 0.0;         // of the design matrix with rates scaled to 1
+  // M, bias (rad/s), A, covariance of (M row-major, b) from the segment noise, sigmas,
+  // decomposition, the condition number of the design matrix with rates scaled to 1,
+  // the residual check (per channel, worst channel; least squares) and the notes.
+  TriadEstimate estimate;
   std::vector<SegmentResidual> residuals;
   Eigen::Vector3d chi2 = Eigen::Vector3d::Zero();  // per channel, sum of (residual / sigma)^2 (least squares)
   int dof = 0;                                      // per channel: used segments - 4 (least squares)
   Eigen::Vector3d chi2_p_value = Eigen::Vector3d::Ones();  // P(chi2_dof > chi2) per channel
-  bool suspect = false;                             // = check.suspect (kept for the JSON key and Python)
-  ResidualCheck check;                              // per-channel test, worst channel (least squares)
-  std::vector<std::string> notes;                   // assumptions and warnings, for the user
+  bool suspect() const { return estimate.check.suspect; }
 };
 
 // Estimates M and b from segments. Throws GeometryError, naming the missing rotation,
 // when the segments cannot determine M (too few, parallel or coplanar rate vectors).
 RateTableResult calibrate_rate_table(const std::vector<Segment>& segments, const RateTableOptions& options = {});
 
-// Propagates a 12x12 parameter covariance to A and the decomposition (numerical Jacobian
-// of the exact decomposition; used by calibrate_rate_table and by the planner).
-void propagate_uncertainty(const Eigen::Matrix3d& M, const Eigen::Matrix<double, 12, 12>& covariance,
-                           Eigen::Matrix3d& sigma_A, DecompositionSigma& sigma_decomposition);
+using imualign::propagate_uncertainty;  // now in core/estimate.hpp
 
 }  // namespace imualign::calib

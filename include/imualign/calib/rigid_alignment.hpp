@@ -36,23 +36,20 @@ struct RigidAlignmentOptions {
 };
 
 struct RigidAlignmentResult {
-  Eigen::Matrix3d R_sensor_ref = Eigen::Matrix3d::Identity();  // G = R_sensor_ref w (M of an orthonormal triad)
-  Eigen::Matrix3d A = Eigen::Matrix3d::Identity();             // correction: w = A G = R^T G
+  // M = R_sensor_ref (G = R_sensor_ref w), A = R^T, covariance of M from that of delta
+  // (bias block zero: the observations have the bias removed; the session that removed
+  // it fills bias_si and its variance), sigmas, decomposition, residual check (chi2
+  // against the observations' sigma), notes. condition_number: of the information matrix
+  // sum (I - u u^T) over the unit reference directions u: 2 for two perpendicular axes,
+  // growing without bound as the axes approach parallel.
+  TriadEstimate estimate;
+  const Eigen::Matrix3d& R_sensor_ref() const { return estimate.M; }
   Eigen::Vector3d rotation_vector_rad = Eigen::Vector3d::Zero();  // of R_sensor_ref
-  MisalignmentDecomposition decomposition;
   Eigen::Matrix3d covariance_rad2 = Eigen::Matrix3d::Zero();   // of delta (see above)
   Eigen::Vector3d sigma_delta_rad = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d sigma_M = Eigen::Matrix3d::Zero();
-  Eigen::Matrix3d sigma_A = Eigen::Matrix3d::Zero();
-  DecompositionSigma sigma_decomposition;
   std::vector<Eigen::Vector3d> residuals;                      // G_k - R w_k
   double chi2 = 0.0;
   int dof = 0;                                                 // 3 K - 3
-  ResidualCheck check;                                         // chi2 against the observations' sigma
-  // Of the information matrix sum (I - u u^T) over the unit reference directions u: 2 for
-  // two perpendicular axes, growing without bound as the axes approach parallel.
-  double condition_number = 0.0;
-  std::vector<std::string> notes;
 };
 
 // Throws GeometryError for fewer than two observations or parallel axes.

@@ -16,6 +16,7 @@
 
 #include "imualign/core/decomposition.hpp"
 #include "imualign/core/residual_check.hpp"
+#include "imualign/core/sensor_model.hpp"
 
 namespace imualign {
 
@@ -66,7 +67,24 @@ struct TriadEstimate {
   ResidualCheck check;            // residuals against the noise predicted before the fit
   std::vector<std::string> notes; // assumptions and warnings, for the user
   Provenance provenance;
+
+  // The model and the correction in the project's older types (bias in SI).
+  TriadModel model() const { return TriadModel{M, bias_si}; }
+  Correction correction() const { return Correction{A, bias_si}; }
 };
+
+// The version of this build ("0.1.0"), for Provenance::tool_version.
+const char* tool_version();
+
+// Propagates the 12x12 covariance of (M row-major, bias) to A = M^-1 and to the
+// decomposition (numerical Jacobian of the exact decomposition).
+void propagate_uncertainty(const Eigen::Matrix3d& M, const Eigen::Matrix<double, 12, 12>& covariance,
+                           Eigen::Matrix3d& sigma_A, DecompositionSigma& sigma_decomposition);
+
+// The one completion step every method ends with: from e.M, e.bias_si and e.covariance
+// fills A, sigma_M, sigma_bias_si, sigma_A, decomposition and sigma_decomposition.
+// Throws GeometryError when M is singular.
+void complete_estimate(TriadEstimate& e);
 
 // The gyro's response to specific force (Ferraris/imucal K_ga, Kalibr's A matrix).
 struct GSensitivity {

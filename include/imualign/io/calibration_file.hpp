@@ -1,48 +1,60 @@
 #pragma once
-// Calibration files (JSON, versioned; docs/formats.md): what `imualign calibrate` writes
-// and `imualign apply` reads. Version 1:
-//   format "imualign-calibration", version 1, created_by, method, units,
-//   M, A, bias_dps, sigma {M, A, bias_dps}, decomposition, sigma_decomposition,
-//   condition_number, chi2, dof, noise, segments [...], inputs {log, schedule: path, sha256}, notes [...]
-// Version 2 (current) adds an optional accelerometer block
-//   "accel": {"M": [[..]..], "A": [[..]..], "bias_m_s2": [..], "decomposition": {...}}
-// (a_measured = M_accel a_global + b_accel) so that one file carries the whole IMU; every
-// version-1 key keeps its meaning. Readers accept versions 1 and 2.
-// The angle and rigid methods (issue 5) write the same file: method "angle" or "rigid",
-// inputs {log, segments_table}, one entry per rotation in "rotations" (reference and
-// integrated angle vectors, residual and its 1-sigma, the integration error terms, all in
-// deg) instead of "segments"; rigid adds "rotation_vector_deg" and its covariance. No key
-// of either version changes meaning (docs/formats.md).
+// Calibration files (JSON, versioned; docs/format_calibration.md, docs/formats.md): what
+// every calibration method writes (`calibrate`, `calibrate-accel --out`, `field-calibrate
+// --out`, `combine`) and every consumer reads (`apply`, `export`, `report`, Python).
+//
+// Version 3 (current) holds one IMU (core/estimate.hpp ImuCalibration):
+//   format "imualign-calibration", version 3, created_by, frame, suspect,
+//   "gyro" {...}, "accelerometer" {...}   (each optional, at least one present)
+//   "gyro_g_sensitivity" {...}            (optional; needs the two others)
+// A sensor block has: sensor, model, method, units, M, A, bias_dps or bias_m_s2, sigma
+// {M, A, bias_dps | bias_m_s2}, covariance_M_bias_rad_s | covariance_M_bias_m_s2 (12x12,
+// M row-major then bias, SI), decomposition, sigma_decomposition (deg and ppm),
+// condition_number, residual_check, suspect, notes, provenance {method, tool_version,
+// inputs [{role, path, sha256}]}, and the method's own extras (segments, rotations,
+// poses ...) as further keys. The key "temperature" is reserved for temperature terms
+// (issue 15) and refused for now.
+// Versions 1 and 2 (a gyro file, version 2 with an optional "accel" block with M and
+// bias_m_s2) are still read into an ImuCalibration; their sigmas become the diagonal of
+// the covariance.
+// This module depends only on core: a method's extras arrive as an already-built Json.
 #include <optional>
 #include <string>
 #include <vector>
 
-#include "imualign/calib/angle_method.hpp"
-#include "imualign/calib/rate_table_session.hpp"
-#include "imualign/calib/rigid_alignment.hpp"
+#include "imualign/core/estimate.hpp"
 #include "imualign/core/sensor_model.hpp"
 #include "imualign/io/json.hpp"
 
 namespace imualign::io {
 
-struct InputDigest {
-  std::string role;  // "log", "schedule"
-  std::string path;
-  std::string sha256;
+using imualign::InputDigest;  // now in core/estimate.hpp
+
+inline constexpr int kCalibrationFormatVersion = 3;
+
+// The method's own extras of each block (keys merged into the block; a key that names a
+// standard block key is a programming error: std::logic_error).
+struct CalibrationExtras {
+  Json gyro = Json::object();
+  Json accel = Json::object();
+  Json top = Json::object();  // e.g. the rate table's noise and time offset
 };
 
-inline constexpr int kCalibrationFormatVersion = 2;
+Json imu_calibration_to_json(const ImuCalibration& c, const CalibrationExtras& extras = {});
+// Reads versions 1 to 3; checks the format, the version, that every A present is the
+// inverse of its M, that covariances are finite and symmetric, and that the frames and
+// blocks make sense. Errors are InputError with file and JSON path.
+ImuCalibration imu_calibration_from_json(const Json& j, const std::string& file);
+ImuCalibration read_imu_calibration(const std::string& path);
+// The file version of a parsed calibration JSON (1..3), checked.
+int calibration_file_version(const Json& j, const std::string& file);
 
-Json calibration_to_json(const calib::RateTableSession& session, const std::vector<InputDigest>& inputs);
+// JSON of one block, and its reader (used by combine and the report).
+Json triad_estimate_to_json(const TriadEstimate& e, const Json& extras = Json::object());
+TriadEstimate triad_estimate_from_json(const Json& block, const std::string& file, const std::string& where,
+                                       SensorKind kind);
 
-// Angle method (E31). rotations: the integrated windows, in the order given to calibrate_angles.
-Json angle_calibration_to_json(const calib::AngleMethodResult& result, const std::vector<calib::AngleRotation>& rotations,
-                               const std::vector<InputDigest>& inputs);
-
-// Rigid alignment: M = R_sensor_ref, with the bias (and its 1-sigma) it was computed with.
-Json rigid_calibration_to_json(const calib::RigidAlignmentResult& result, const Eigen::Vector3d& bias_rad_s,
-                               const Eigen::Vector3d& sigma_bias_rad_s, const std::vector<calib::AngleRotation>& rotations,
-                               const std::vector<InputDigest>& inputs);
+// ---- compatibility view (gyro model and accelerometer model only) -----------------
 
 // Accelerometer triad: a_measured = M a_global + b (M dimensionless, b in m/s^2).
 struct AccelModel {
@@ -54,16 +66,16 @@ struct CalibrationFile {
   int version = 0;
   std::string method;
   TriadModel model;                 // gyro: M and bias (rad/s)
-  std::optional<AccelModel> accel;  // version 2 only, when present
+  std::optional<AccelModel> accel;  // when present
 };
 
-// Reads M and bias (and the accelerometer block of version 2); checks the format, the
-// version and that every A present is the inverse of its M.
+// The gyro model and accelerometer model of any version; refuses a file with no gyro block.
 CalibrationFile read_calibration_file(const std::string& path);
 CalibrationFile calibration_from_json(const Json& j, const std::string& file);
 
-// A minimal current-version file for a model built elsewhere (Python, other tools): format,
-// version, method, M, A, bias_dps, decomposition and the accelerometer block if any.
+// A current-version file for a model built elsewhere (Python, other tools): no
+// covariance, method as given, provenance "external".
 Json calibration_file_to_json(const CalibrationFile& c);
+ImuCalibration imu_calibration_from_models(const CalibrationFile& c);
 
 }  // namespace imualign::io

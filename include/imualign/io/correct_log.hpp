@@ -4,7 +4,11 @@
 // copied byte for byte; comment lines and the header are copied too, with one comment line
 // added that names the calibration. Memory is bounded (a few MiB whatever the file size).
 // The output appears under its name only when complete (AtomicFile).
+#include <Eigen/Core>
+#include <array>
 #include <cstdint>
+#include <optional>
+#include <vector>
 #include <functional>
 #include <string>
 
@@ -24,10 +28,44 @@ struct CorrectLogStats {
   std::uint64_t bytes_out = 0;
 };
 
-// The correction's bias must be in the log's rate unit's SI form (rad/s); the unit of the
-// log columns (_dps or _rad_s) is honoured. Throws InputError with file, line and column.
+// Gyro only (other columns, accelerometer included, copied unchanged). The correction's
+// bias must be in the log's rate unit's SI form (rad/s); the unit of the log columns (_dps
+// or _rad_s) is honoured. Throws InputError with file, line and column.
 CorrectLogStats correct_log(const std::string& input_path, const std::string& output_path,
                             const Correction& correction, const CorrectLogOptions& options = {});
+
+// A whole-IMU correction (core/estimate.hpp), in SI: accelerometer first, then the gyro
+// with its g-sensitivity on the corrected specific force (docs/format_calibration.md):
+//   f   = A_a (a - b_a)
+//   w_c = A_g (w - b_g - K_ga f)
+// Every step is done in double in the log's own units (biases and K_ga converted once to
+// the column units), with Eigen 3x3 products in exactly this order, so that the firmware
+// header can reproduce the output bit for bit.
+struct ImuCorrection {
+  std::optional<Correction> gyro;   // bias in rad/s
+  std::optional<Correction> accel;  // bias in m/s^2
+  Eigen::Matrix3d K_ga_rad_s_per_m_s2 = Eigen::Matrix3d::Zero();  // needs accel
+  // Which log triads may be copied uncorrected (the log has them, the calibration does not).
+  bool pass_gyro = false, pass_accel = false;
+  double standard_gravity_m_s2 = 9.80665;  // for accelerometer columns in g (_g)
+};
+
+// The log's accelerometer columns: accel_{x,y,z}_m_s2 or accel_{x,y,z}_g (all three, one
+// unit), or none. Throws InputError for an incomplete or mixed triad.
+struct AccelColumns {
+  bool present = false;
+  std::array<std::size_t, 3> columns{};
+  double to_m_s2 = 1.0;
+};
+AccelColumns find_accel_columns(const std::vector<std::string>& columns, double standard_gravity_m_s2,
+                                const std::string& file, std::size_t header_line);
+
+// Streams the log through the correction. Refuses (InputError, nothing written): a
+// calibration sensor the log lacks; a log triad the calibration lacks unless passed; a
+// correction that overflows on a finite sample (file:line:column of the largest input
+// of that row), so that no non-finite number is written.
+CorrectLogStats correct_imu_log(const std::string& input_path, const std::string& output_path,
+                                const ImuCorrection& correction, const CorrectLogOptions& options = {});
 
 // Parse-only baseline for the benchmark: reads and validates every row like correct_log
 // but writes nothing. Returns the rows and bytes read.

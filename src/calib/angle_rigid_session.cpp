@@ -1,0 +1,127 @@
+#include "imualign/calib/angle_rigid_session.hpp"
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <sstream>
+
+#include "imualign/core/errors.hpp"
+#include "imualign/core/units.hpp"
+
+namespace imualign::calib {
+namespace {
+
+using units::kDegPerRad;
+
+// After the solve (geometry errors come first): a row whose integrated angle differs from
+// its reference angle by more than the allowed fraction is not the turn the reference
+// describes; MEMS scale errors are a few percent.
+void check_angles_match(const std::vector<AngleRotation>& rot, const std::vector<std::size_t>& line,
+                        const StaticRowNoise& noise, const std::string& table, double max_relative) {
+  for (std::size_t k = 0; k < rot.size(); ++k) {
+    const double measured = (rot[k].integrated_rad - noise.bias_rad_s * rot[k].duration_s()).norm();
+    const double reference = rot[k].reference_rad.norm();
+    if (std::fabs(measured - reference) > max_relative * reference) {
+      std::ostringstream msg;
+      msg.precision(4);
+      msg << "the gyro integrates to " << measured * kDegPerRad << " deg over this row (t_s " << rot[k].t_begin_s << " to "
+          << rot[k].t_end_s << ") but its reference angle is " << reference * kDegPerRad << " deg (more than "
+          << max_relative * 100 << "% apart): check that the row's times cover the turn, the reference angle, and the gyro "
+             "unit of the log";
+      throw InputError(table, line[k], 0, msg.str());
+    }
+  }
+}
+
+}  // namespace
+
+StaticRowNoise static_row_noise(const io::ImuLog& log, const std::vector<MotionSegment>& segments) {
+  StaticRowNoise s;
+  Eigen::Vector3d ss = Eigen::Vector3d::Zero();
+  std::size_t rows = 0;
+  for (const auto& seg : segments) {
+    if (seg.kind != SegmentKind::kStatic) continue;
+    ++rows;
+    s.samples += seg.count;
+    s.bias_rad_s += seg.mean_gyro_rad_s * static_cast<double>(seg.count);
+    for (std::size_t i = seg.first; i < seg.first + seg.count; ++i) ss += (log.gyro_rad_s[i] - seg.mean_gyro_rad_s).cwiseAbs2();
+  }
+  if (s.samples <= rows) return s;
+  const double n = static_cast<double>(s.samples);
+  s.bias_rad_s /= n;
+  const Eigen::Vector3d var = ss / (n - static_cast<double>(rows));
+  s.sigma_bias_rad_s = (var / n).cwiseSqrt();               // white noise: variance of the mean
+  s.arw_rad_rts = (var * log.sample_interval_s).cwiseSqrt();  // N^2 = s^2 dt
+  return s;
+}
+
+AngleRigidSession calibrate_angle_rigid_log(const io::ImuLog& log, const std::vector<MotionSegment>& segments,
+                                            const std::vector<std::size_t>& line, const std::string& table,
+                                            const AngleRigidOptions& o) {
+  const bool rigid = o.rigid;
+  if (rigid && o.estimate_bias) {
+    throw std::invalid_argument("estimate_bias is for the angle method (rigid takes the bias from the static rows)");
+  }
+  AngleRigidSession out;
+  out.noise = static_row_noise(log, segments);
+  const StaticRowNoise& noise = out.noise;
+  if (noise.samples == 0 && (rigid || !o.estimate_bias)) {
+    throw InputError(table, 0, 0,
+                     std::string("no static row: the ") + (rigid ? "rigid" : "angle") +
+                         " method takes the gyro bias and noise from the rests; record (or mark) at least one static "
+                         "interval" + (rigid ? "" : ", or give --estimate-bias with at least 4 rotations"));
+  }
+  std::vector<std::size_t> rot_line;
+  for (std::size_t k = 0; k < segments.size(); ++k) {
+    const auto& s = segments[k];
+    if (s.kind != SegmentKind::kRotation && s.kind != SegmentKind::kConstantRate) continue;
+    AngleRotation r = integrate_rotation(log.t_s, log.gyro_rad_s, s.first, s.count, s.reference_axis * s.reference_angle_rad,
+                                         noise.bias_rad_s);
+    r.noise_var_rad2 = noise.arw_rad_rts.cwiseAbs2() * r.duration_s();  // N_i^2 T (0 without static rows)
+    r.label = s.label.empty() ? "row " + std::to_string(k + 1) : s.label;
+    out.rotations.push_back(r);
+    rot_line.push_back(k < line.size() ? line[k] : 0);
+  }
+  const auto& rot = out.rotations;
+  if (rigid) {
+    std::vector<VectorObservation> obs;
+    for (const auto& r : rot) {
+      obs.push_back({r.label, r.integrated_rad - noise.bias_rad_s * r.duration_s(), r.reference_rad,
+                     std::sqrt(r.noise_var_rad2.mean())});
+    }
+    RigidAlignmentOptions ro;
+    ro.suspect_p_value = o.suspect_p_value;
+    RigidAlignmentResult g = solve_rigid_alignment(obs, ro);
+    check_angles_match(rot, rot_line, noise, table, o.max_relative_angle_error);
+    // The bias the observations were corrected with, and its variance (static mean).
+    g.estimate.bias_si = noise.bias_rad_s;
+    for (int i = 0; i < 3; ++i) g.estimate.covariance(9 + i, 9 + i) = noise.sigma_bias_rad_s(i) * noise.sigma_bias_rad_s(i);
+    const Eigen::Matrix3d A = g.estimate.A;
+    complete_estimate(g.estimate);
+    g.estimate.A = A;
+    g.estimate.notes.push_back("bias from the static rows (not estimated); its error enters each rotation as b T");
+    out.residual_rad = g.residuals;
+    for (const auto& x : rot) out.sigma_rad.push_back(x.noise_var_rad2.cwiseMax(0.0).cwiseSqrt());
+    out.estimate = g.estimate;
+    out.rigid = std::move(g);
+  } else {
+    AngleMethodOptions ao;
+    ao.estimate_bias = o.estimate_bias;
+    ao.bias_rad_s = noise.bias_rad_s;
+    ao.suspect_p_value = o.suspect_p_value;
+    AngleMethodResult a = calibrate_angles(rot, ao);
+    check_angles_match(rot, rot_line, noise, table, o.max_relative_angle_error);
+    if (!o.estimate_bias) {  // the static mean's own variance
+      for (int i = 0; i < 3; ++i) a.estimate.covariance(9 + i, 9 + i) = noise.sigma_bias_rad_s(i) * noise.sigma_bias_rad_s(i);
+      complete_estimate(a.estimate);
+    }
+    for (const auto& r : a.residuals) {
+      out.residual_rad.push_back(r.residual_rad);
+      out.sigma_rad.push_back(r.sigma_rad);
+    }
+    out.estimate = a.estimate;
+    out.angle = std::move(a);
+  }
+  return out;
+}
+
+}  // namespace imualign::calib
