@@ -5,6 +5,8 @@ add_executable(imualign_cli
   cmd_calibrate.cpp
   calibrate_report.cpp
   calibrate_angle_rigid.cpp
+  calibrate_output.cpp
+  cmd_combine.cpp
   cmd_apply.cpp
   cmd_budget.cpp
   cmd_impact.cpp
@@ -15,7 +17,6 @@ add_executable(imualign_cli
   cmd_segment.cpp
   cmd_report.cpp
   cmd_export.cpp
-  calibration_adapter.cpp
   cmd_allan.cpp
 )
 set_target_properties(imualign_cli PROPERTIES OUTPUT_NAME imualign RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

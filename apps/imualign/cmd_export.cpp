@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "calibration_adapter.hpp"
+#include "imualign/io/calibration_file.hpp"
 #include "cli_util.hpp"
 #include "command.hpp"
 #include "imualign/io/atomic_file.hpp"
@@ -56,8 +56,7 @@ io::KalibrImu read_noise(const ExportFlags& f) {
 }
 
 int run_export(const ExportFlags& f) {
-  // TEMPORARY adapter until read_imu_calibration lands.
-  const ImuCalibration cal = read_imu_calibration_adapter(f.calibration);
+  const ImuCalibration cal = io::read_imu_calibration(f.calibration);
   if (!cal.gyro && !cal.accel) throw std::invalid_argument(f.calibration + ": holds neither a gyro nor an accelerometer calibration");
   const std::string method = cal.gyro ? cal.gyro->provenance.method : cal.accel->provenance.method;
   const std::string source = f.calibration + " (sha256 " + io::sha256_file_hex(f.calibration) + ", method " + method + ")";

@@ -3,11 +3,11 @@
 #include <cstdio>
 #include <string>
 
-#include "calibration_adapter.hpp"
 #include "cli_util.hpp"
 #include "command.hpp"
 #include "imualign/core/units.hpp"
 #include "imualign/io/atomic_file.hpp"
+#include "imualign/io/calibration_file.hpp"
 #include "imualign/io/json.hpp"
 #include "imualign/io/sha256.hpp"
 #include "imualign/report/report.hpp"
@@ -30,9 +30,10 @@ int run_report(const ReportFlags& f) {
   };
   if (!f.calibration.empty()) {
     const io::Json j = add_input("calibration", f.calibration);
-    // TEMPORARY adapter until read_imu_calibration lands.
-    data.calibration = report::calibration_section(read_imu_calibration_adapter(f.calibration));
-    report::add_segment_residuals_from_json(*data.calibration, j, f.calibration);
+    data.calibration = report::calibration_section(io::imu_calibration_from_json(j, f.calibration));
+    // Version 3 keeps the gyro's segments in its block; versions 1 and 2 at the top.
+    const bool v3 = j.contains("gyro") && j["gyro"].is_object();
+    if (v3 || !j.contains("accelerometer")) report::add_segment_residuals_from_json(*data.calibration, v3 ? j["gyro"] : j, f.calibration);
   }
   if (!f.budget.empty()) data.budget = report::budget_section_from_json(add_input("budget", f.budget), f.budget);
   if (!f.allan.empty()) data.allan = report::allan_channels_from_json(add_input("allan", f.allan), f.allan);

@@ -432,23 +432,9 @@ CalibrationSection calibration_section(const ImuCalibration& cal) {
 }
 
 CalibrationSection calibration_section(const calib::RateTableResult& r) {
-  TriadEstimate e;
-  e.kind = SensorKind::kGyro;
-  e.M = r.model.M;
-  e.A = r.A;
-  e.bias_si = r.model.b_rad_s;
-  e.decomposition = r.decomposition;
-  e.sigma_decomposition.scale = r.sigma_decomposition.scale;
-  e.sigma_decomposition.axis_to_axis_rad = r.sigma_decomposition.axis_to_axis_rad;
-  e.sigma_decomposition.axis_to_frame_rad = r.sigma_decomposition.axis_to_frame_rad;
-  e.sigma_decomposition.rotation_vector_rad = r.sigma_decomposition.rotation_vector_rad;
-  e.sigma_decomposition.phi_rad = r.sigma_decomposition.phi_rad;
-  e.check = r.check;
-  e.check.suspect = r.suspect;
-  e.notes = r.notes;
-  e.provenance.method = calib::method_name(r.method);
   ImuCalibration cal;
-  cal.gyro = e;
+  cal.gyro = r.estimate;
+  if (cal.gyro->provenance.method.empty()) cal.gyro->provenance.method = calib::method_name(r.method);
   CalibrationSection c = calibration_section(cal);
   c.residuals = r.residuals;
   c.chi2 = r.chi2;
