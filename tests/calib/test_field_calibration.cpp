@@ -97,9 +97,9 @@ TEST(FieldCalibration, NoWorseThanImuTkOnTheT265Log) {
 //  - accelerometer bias within 5e-3 m/s^2; gyro bias within 5e-4 rad/s (imu_tk takes it as
 //    the mean of the first 50 s at rest; ours is fitted over all static rows);
 //  - misalignment (off-diagonal): the two DISAGREE by up to 0.035 (2 deg): accelerometer
-//    T_a(0,2) 0.057 (imu_tk) vs 0.023 (ours). Ours fits the gravity norm no worse and the
-//    gravity directions far better (NoWorseThanImuTkOnTheT265Log: 1.7 deg rms for imu_tk's
-//    result), so the bound here is 0.04 and the disagreement is recorded in docs/trust.md.
+//    T_a(0,2) 0.057 (imu_tk) vs 0.023 (ours). The bound 0.04 only records the size of the
+//    disagreement; which is right is open (docs/trust.md): our gravity-direction residual
+//    (0.24 deg rms vs 1.79 for imu_tk's result) is our own objective and cannot decide it.
 TEST(FieldCalibration, ParametersAgreeWithImuTkOnItsIntervals) {
   const std::string dir = std::string(IMUALIGN_SHARED_DATA) + "/imu_tk_t265";
   if (!std::filesystem::exists(dir + "/t265_acc.mat")) GTEST_SKIP() << "shared data absent: " << dir;

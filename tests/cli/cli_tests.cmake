@@ -10,8 +10,8 @@
 # - the exit code is always checked, and a test expecting a non-zero exit must name its
 #   reason (STDERR or STDERR_HAS), so it cannot pass on a missing file or flag;
 # - the outputs a test names (MUST_EXIST, MUST_NOT_EXIST and the value of every --out /
-#   --*-out flag inside ${CLI_WORK}) are removed before the run; MUST_EXIST files must then
-#   have been written by this run;
+#   --*-out flag inside ${CLI_WORK}, unless the same path is also an input of the command)
+#   are removed before the run; MUST_EXIST files must then have been written by this run;
 # - DEPENDS become fixtures: a test does not run after its producer failed, and
 #   `ctest -R` on a test also runs its producers;
 # - REQUIRES: files (e.g. ../shared/data) without which the test is reported as skipped
