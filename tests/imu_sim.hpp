@@ -148,6 +148,8 @@ inline std::vector<TurnStep> there_and_back(const std::vector<Eigen::Vector3d>& 
 }
 
 // Accumulates (estimate - truth)^2 / sigma^2 over entries with sigma > 0.
+// Pooled mean z^2 that skips sigma <= 0: kept for other branches; new tests use the
+// per-block, counted and strict test::ZBlock of tests/coverage.hpp (issue 18).
 struct ZSquared {
   double sum = 0.0;
   int n = 0;

@@ -141,7 +141,11 @@ TEST(Ferraris, LeastSquaresOnTheSameSessionAgreesWithSixPosition) {
 class EveryStaticMethod : public ::testing::TestWithParam<calib::AccelMethod> {};
 
 TEST_P(EveryStaticMethod, RecoversSimulatedTruthWithinReportedSigma100Seeds) {
-  test::ZSquared z;
+  // Coverage per block with counts (tests/coverage.hpp): M_a (all 9 entries for
+  // six-position; the upper triangle for least squares, whose lower zeros are the frame
+  // convention and have no sigma) and b_a.
+  const bool six = GetParam() == calib::AccelMethod::kSixPosition;
+  test::ZBlock zm("M_a"), zb("b_a");
   int suspect = 0;
   double chi2 = 0.0, dof = 0.0;
   for (std::uint64_t seed = 1; seed <= 100; ++seed) {
@@ -158,8 +162,9 @@ TEST_P(EveryStaticMethod, RecoversSimulatedTruthWithinReportedSigma100Seeds) {
     ao.method = GetParam();
     ao.gravity_m_s2 = o.gravity_m_s2;
     const auto r = calib::calibrate_accel_static(holds(sim, labels), ao);
-    z.add(r.M_a, o.M_accel, r.sigma_M);
-    z.add(r.b_a_m_s2, o.b_accel_m_s2, r.sigma_b_m_s2);
+    for (int i = 0; i < 3; ++i)
+      for (int j = six ? 0 : i; j < 3; ++j) zm.add(r.M_a(i, j), o.M_accel(i, j), r.sigma_M(i, j));
+    zb.add(r.b_a_m_s2, o.b_accel_m_s2, r.sigma_b_m_s2);
     if (GetParam() == calib::AccelMethod::kLeastSquares) {
       EXPECT_LT(std::fabs(r.M_a(1, 0)) + std::fabs(r.M_a(2, 0)) + std::fabs(r.M_a(2, 1)), 1e-12);  // frame convention
       ASSERT_TRUE(r.check.tested);
@@ -175,9 +180,9 @@ TEST_P(EveryStaticMethod, RecoversSimulatedTruthWithinReportedSigma100Seeds) {
     EXPECT_NEAR(chi2 / dof, 1.0, 0.2);  // 700 dof: 1 sigma 0.05
     EXPECT_LE(suspect, 2);              // 0.1 false alarms expected
   }
-  // Mean z^2 over 100 seeds x 9-12 entries: 1 for a consistent uncertainty.
-  EXPECT_GT(z.mean(), 0.7) << z.n;
-  EXPECT_LT(z.mean(), 1.4) << z.n;
+  // Mean z^2 per block over 100 seeds: 1 for a consistent uncertainty.
+  test::expect_coverage(zm, six ? 900 : 600, 0.65, 1.4);
+  test::expect_coverage(zb, 300, 0.6, 1.5);
 }
 
 TEST_P(EveryStaticMethod, NoiseFreeTruthIsExact) {

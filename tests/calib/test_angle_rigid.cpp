@@ -8,6 +8,7 @@
 
 #include <cmath>
 
+#include "coverage.hpp"
 #include "imu_sim.hpp"
 #include "imualign/calib/angle_method.hpp"
 #include "imualign/calib/rigid_alignment.hpp"
@@ -72,7 +73,7 @@ TEST(AngleMethod, NoiseFreeTurnsGiveMExactly) {
 
 TEST(AngleMethod, RecoversTruthWithinReportedSigma100Seeds) {
   const auto g = gyro_truth();
-  test::ZSquared z;
+  test::ZBlock zm("M"), zb("b");  // per block, counts asserted (tests/coverage.hpp)
   int suspect = 0;
   double chi2 = 0.0, dof = 0.0;
   for (std::uint64_t seed = 1; seed <= 100; ++seed) {
@@ -80,15 +81,15 @@ TEST(AngleMethod, RecoversTruthWithinReportedSigma100Seeds) {
     calib::AngleMethodOptions o;
     o.estimate_bias = true;
     const auto r = calib::calibrate_angles(rot, o);
-    z.add(r.model.M, g.M, r.sigma_M);
-    z.add(r.model.b_rad_s, g.b_rad_s, r.sigma_b_rad_s);
+    zm.add(r.model.M, g.M, r.sigma_M);
+    zb.add(r.model.b_rad_s, g.b_rad_s, r.sigma_b_rad_s);
     ASSERT_TRUE(r.check.tested);
     suspect += r.check.suspect;
     chi2 += r.chi2.sum();
     dof += 3 * r.dof;
   }
-  EXPECT_GT(z.mean(), 0.75);
-  EXPECT_LT(z.mean(), 1.3);
+  test::expect_coverage(zm, 900, 0.7, 1.35);
+  test::expect_coverage(zb, 300, 0.6, 1.5);
   // Residual check on consistent data: chi2 / dof near 1 (600 dof: 1 sigma 0.06) and about
   // 0.3 false alarms expected at p < 1e-3 on three axes (P(> 2) = 0.004).
   EXPECT_NEAR(chi2 / dof, 1.0, 0.2);
