@@ -41,7 +41,10 @@ function(imualign_checked_test full_name exe)
   string(APPEND spec "set(T_REQUIRES${req})\n")
   string(MAKE_C_IDENTIFIER "${full_name}" id)
   file(WRITE ${CLI_SPECS}/${id}.cmake "${spec}")
-  string(REPLACE ";" "@@" args "${T_ARGS}")
+  # PARSE_ARGV keeps a quoted "${list}" in ARGS as one element with "\;": split it like
+  # any list (an argument is never meant to contain ";").
+  string(REPLACE "\\;" ";" args "${T_ARGS}")
+  string(REPLACE ";" "@@" args "${args}")
   add_test(NAME ${full_name}
     COMMAND ${CMAKE_COMMAND} "-DEXE=${exe}" "-DARGS=${args}" -DWORKDIR=${CLI_WORK}
       -DSPEC=${CLI_SPECS}/${id}.cmake -P ${IMUALIGN_CLI_RUNNER})
