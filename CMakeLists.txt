@@ -34,20 +34,36 @@ elseif(IMUALIGN_SANITIZE)
   target_link_options(imualign_warnings INTERFACE -fsanitize=address,undefined)
 endif()
 
+# The version is set once, in project() above; everything else reads imualign/version.hpp.
+configure_file(cmake/version.hpp.in ${PROJECT_BINARY_DIR}/generated/imualign/version.hpp @ONLY)
+
+# One object library per module folder, linked one way (cmake/ImualignModules.cmake,
+# docs/architecture.md): an include that runs back up the graph does not compile.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(TOMLPLUSPLUS REQUIRED IMPORTED_TARGET GLOBAL tomlplusplus)
+include(cmake/ImualignModules.cmake)
+set(IMUALIGN_MODULES core sim io calib noise design report)
+foreach(module IN LISTS IMUALIGN_MODULES)
+  imualign_add_module(${module})
+  add_subdirectory(src/${module})
+endforeach()
+imualign_apply_module_exceptions()
+
+# The library users link: every module's objects, the whole include/ tree.
+include(GNUInstallDirs)
 add_library(imualign STATIC)
 add_library(imualign::imualign ALIAS imualign)
-target_include_directories(imualign PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_include_directories(imualign PRIVATE ${FAST_FLOAT_INCLUDE_DIR})
-target_link_libraries(imualign PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json PRIVATE imualign_warnings fmt::fmt Ceres::ceres)
-set_target_properties(imualign PROPERTIES POSITION_INDEPENDENT_CODE ON)
-
-# One folder per module; each lists its own sources.
-set(IMUALIGN_MODULES core io sim calib noise design report)
 foreach(module IN LISTS IMUALIGN_MODULES)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/${module}/CMakeLists.txt)
-    add_subdirectory(src/${module})
-  endif()
+  target_sources(imualign PRIVATE $<TARGET_OBJECTS:imualign_${module}>)
 endforeach()
+target_include_directories(imualign PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(imualign PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
+                      PRIVATE imualign_warnings fmt::fmt Ceres::ceres PkgConfig::TOMLPLUSPLUS)
+target_compile_features(imualign PUBLIC cxx_std_20)
+set_target_properties(imualign PROPERTIES POSITION_INDEPENDENT_CODE ON LINKER_LANGUAGE CXX)
 
 add_subdirectory(apps/imualign)
 add_subdirectory(examples)
@@ -65,4 +81,43 @@ if(IMUALIGN_BUILD_BENCH)
 endif()
 if(IMUALIGN_FUZZ)
   add_subdirectory(fuzz)
+endif()
+
+# ---- Install: headers, library, program, Python module, CMake package, pkg-config ----
+include(CMakePackageConfigHelpers)
+set(IMUALIGN_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/imualign)
+install(DIRECTORY include/imualign TYPE INCLUDE)
+install(FILES ${PROJECT_BINARY_DIR}/generated/imualign/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/imualign)
+# imualign_warnings only carries -W flags (and sanitizer options) to the build; it is
+# exported empty-handed so the static library's link interface resolves.
+install(TARGETS imualign imualign_warnings EXPORT imualignTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS imualign_cli EXPORT imualignTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+if(TARGET imualign_python)
+  set(IMUALIGN_PYTHON_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/python3/dist-packages CACHE STRING
+      "Where cmake --install puts the Python module (relative to the prefix)")
+  install(TARGETS imualign_python LIBRARY DESTINATION ${IMUALIGN_PYTHON_INSTALL_DIR})
+endif()
+install(EXPORT imualignTargets NAMESPACE imualign:: DESTINATION ${IMUALIGN_CMAKE_DIR})
+configure_package_config_file(cmake/imualignConfig.cmake.in ${PROJECT_BINARY_DIR}/imualignConfig.cmake
+                              INSTALL_DESTINATION ${IMUALIGN_CMAKE_DIR})
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/imualignConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/imualignConfig.cmake ${PROJECT_BINARY_DIR}/imualignConfigVersion.cmake
+        DESTINATION ${IMUALIGN_CMAKE_DIR})
+# pkg-config: the prefix is found from the .pc file's own place, so --prefix and DESTDIR hold.
+file(RELATIVE_PATH IMUALIGN_PC_TO_PREFIX /root/${CMAKE_INSTALL_LIBDIR}/pkgconfig /root)
+string(REGEX REPLACE "/$" "" IMUALIGN_PC_TO_PREFIX "${IMUALIGN_PC_TO_PREFIX}")
+configure_file(cmake/imualign.pc.in ${PROJECT_BINARY_DIR}/imualign.pc @ONLY)
+install(FILES ${PROJECT_BINARY_DIR}/imualign.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+
+# The installed tree works for another project: install into the build folder, then
+# configure, build and run tests/install_consumer against it (find_package(imualign)).
+if(IMUALIGN_BUILD_TESTS AND NOT IMUALIGN_FUZZ)
+  imualign_add_module_graph_test("${IMUALIGN_MODULES}")
+  add_test(NAME install.consumer
+    COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}/tests/install_consumer
+            -DPREFIX=${PROJECT_BINARY_DIR}/install-test -DVERSION=${PROJECT_VERSION} -DGENERATOR=${CMAKE_GENERATOR}
+            -DCXX=${CMAKE_CXX_COMPILER} -DBUILD_PYTHON=$<TARGET_EXISTS:imualign_python>
+            -P ${PROJECT_SOURCE_DIR}/tests/install_consumer/run.cmake)
+  set_tests_properties(install.consumer PROPERTIES LABELS install TIMEOUT 600 RUN_SERIAL TRUE)
 endif()

@@ -6,6 +6,7 @@
 
 #include "bindings.hpp"
 #include "imualign/core/errors.hpp"
+#include "imualign/version.hpp"
 
 namespace imualign::python {
 
@@ -52,7 +53,7 @@ PYBIND11_MODULE(imualign, m) {
       PyErr_SetString(PyExc_ValueError, e.what());
     }
   });
-  m.attr("__version__") = "0.1.0";
+  m.attr("__version__") = imualign::kVersion;
   bind_core(m);
   bind_sim_calib(m);
   bind_design(m);

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "imualign/core/decomposition.hpp"
+#include "imualign/io/imu_log.hpp"
 #include "imualign/sim/imu_poses.hpp"
 
 namespace imualign::test {

@@ -9,13 +9,14 @@
 
 #include "command.hpp"
 #include "imualign/core/errors.hpp"
+#include "imualign/version.hpp"
 
 int main(int argc, char** argv) {
   CLI::App root{
       "imualign: alignment of MEMS IMUs (misalignment budget, rate-table calibration, correction, noise).\n"
       "Run 'imualign <command> --help' for a command's flags, units and an example."};
   root.require_subcommand(1, 1);
-  root.set_version_flag("--version", "imualign 0.1.0");
+  root.set_version_flag("--version", imualign::kVersionString);
   std::vector<imualign::cli::Subcommand> commands = {
       imualign::cli::add_simulate(root),
       imualign::cli::add_calibrate(root),

@@ -1,4 +1,4 @@
-target_sources(imualign PRIVATE
+target_sources(imualign_calib PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/rate_table.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/segment_noise.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/segmentation.cpp

@@ -1,4 +1,4 @@
-target_sources(imualign PRIVATE
+target_sources(imualign_io PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/csv.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/gyro_log.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/imu_log.cpp

@@ -6,6 +6,7 @@
 #include "imualign/core/errors.hpp"
 #include "imualign/core/units.hpp"
 #include "imualign/io/model_json.hpp"
+#include "imualign/version.hpp"
 
 namespace imualign::io {
 namespace {
@@ -34,7 +35,7 @@ Json calibration_header(const std::string& method, const TriadModel& model, cons
   Json j;
   j["format"] = "imualign-calibration";
   j["version"] = kCalibrationFormatVersion;
-  j["created_by"] = "imualign 0.1.0";
+  j["created_by"] = kVersionString;
   j["sensor"] = "gyro";
   j["method"] = method;
   j["model"] = "G = M * omega_global + b;  omega_global = A * (G - b),  A = M^-1";
@@ -201,7 +202,7 @@ Json calibration_file_to_json(const CalibrationFile& c) {
   Json j;
   j["format"] = "imualign-calibration";
   j["version"] = kCalibrationFormatVersion;
-  j["created_by"] = "imualign 0.1.0";
+  j["created_by"] = kVersionString;
   j["sensor"] = c.accel ? "imu" : "gyro";
   j["method"] = c.method;
   j["model"] = "G = M * omega_global + b;  omega_global = A * (G - b),  A = M^-1";

@@ -14,7 +14,6 @@
 
 namespace imualign::io {
 
-double GyroLogLayout::to_rad_s() const { return unit == RateUnit::kDegPerSecond ? units::kRadPerDeg : 1.0; }
 
 // Reads "key=value" tokens from comment lines; returns NaN when the key is absent.
 double log_metadata_value(const std::vector<std::string>& comments, std::string_view key) {

@@ -1,4 +1,4 @@
-target_sources(imualign PRIVATE
+target_sources(imualign_noise PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/estimator.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/phase.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/deviation.cpp

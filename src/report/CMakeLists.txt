@@ -1,4 +1,4 @@
-target_sources(imualign PRIVATE
+target_sources(imualign_report PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/svg_plot.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/report.cpp
 )

@@ -1,5 +1,4 @@
-target_sources(imualign PRIVATE
-  ${CMAKE_CURRENT_SOURCE_DIR}/schedule.cpp
+target_sources(imualign_sim PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/table_motion.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/gyro_noise.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/gyro_simulator.cpp

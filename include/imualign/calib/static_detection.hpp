@@ -24,22 +24,10 @@
 #include <string>
 #include <vector>
 
+#include "imualign/core/segments.hpp"
 #include "imualign/io/imu_log.hpp"
 
 namespace imualign::calib {
-
-struct StaticInterval {
-  std::size_t first = 0;  // sample index of the first sample
-  std::size_t count = 0;
-  double t_begin_s = 0.0;
-  double t_end_s = 0.0;
-  std::string label;      // e.g. "x_p" for a Ferraris pose; empty when detected
-  Eigen::Vector3d mean_accel_m_s2 = Eigen::Vector3d::Zero();
-  Eigen::Vector3d mean_gyro_rad_s = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d accel_cov_of_mean_m2_s4 = Eigen::Matrix3d::Zero();  // sample covariance / count
-  Eigen::Vector3d accel_var_m2_s4 = Eigen::Vector3d::Zero();          // per-axis sample variance
-  Eigen::Vector3d gyro_var_rad2_s2 = Eigen::Vector3d::Zero();
-};
 
 struct StaticDetectionOptions {
   double window_s = 0.5;        // moving variance window (imu_tk: 101 samples, 0.5 s at 200 Hz)
@@ -76,24 +64,6 @@ struct StaticCheckOptions {
 };
 void check_static_intervals(const io::ImuLog& log, const std::vector<StaticInterval>& intervals,
                             const StaticCheckOptions& options = {});
-
-enum class SegmentKind { kStatic, kRotation, kConstantRate, kMotion };
-const char* segment_kind_name(SegmentKind k);               // "static", "rotation", "constant-rate", "motion"
-SegmentKind parse_segment_kind(const std::string& name);     // throws std::invalid_argument
-
-struct MotionSegment {
-  SegmentKind kind = SegmentKind::kMotion;
-  std::string label;
-  std::size_t first = 0, count = 0;
-  double t_begin_s = 0.0, t_end_s = 0.0;
-  Eigen::Vector3d mean_accel_m_s2 = Eigen::Vector3d::Zero();
-  Eigen::Vector3d mean_gyro_rad_s = Eigen::Vector3d::Zero();
-  Eigen::Vector3d axis_sensor = Eigen::Vector3d::Zero();  // unit rotation axis, sensor frame (rotations)
-  double angle_rad = 0.0;                                 // |integral of (gyro - bias)| (rotations)
-  // User-supplied reference (segment table): rotation axis in the reference frame and angle.
-  Eigen::Vector3d reference_axis = Eigen::Vector3d::Zero();
-  double reference_angle_rad = std::numeric_limits<double>::quiet_NaN();
-};
 
 struct MotionSegmentationOptions {
   StaticDetectionOptions statics;

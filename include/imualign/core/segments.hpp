@@ -41,3 +41,13 @@ struct MotionSegment {
 };
 
 }  // namespace imualign
+
+// The old names (these lived in calib until issue 11): io's segment table says
+// calib::MotionSegment without including calib.
+namespace imualign::calib {
+using imualign::MotionSegment;
+using imualign::parse_segment_kind;
+using imualign::SegmentKind;
+using imualign::segment_kind_name;
+using imualign::StaticInterval;
+}  // namespace imualign::calib

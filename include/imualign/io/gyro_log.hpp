@@ -17,20 +17,14 @@
 #include <string_view>
 #include <vector>
 
+#include "imualign/core/samples.hpp"
+
 namespace imualign::io {
 
-enum class RateUnit { kDegPerSecond, kRadPerSecond };
-
-struct GyroLogLayout {
-  std::vector<std::string> columns;   // header names in order
-  std::vector<std::string> comments;  // '#' lines before the header, verbatim
-  std::size_t header_line = 0;        // 1-based line number of the header
-  std::size_t t_column = 0;
-  std::array<std::size_t, 3> gyro_columns{};
-  RateUnit unit = RateUnit::kDegPerSecond;
-  double range_rad_s = std::numeric_limits<double>::infinity();  // from "range_dps=" metadata
-  double to_rad_s() const;  // factor from file units to rad/s
-};
+// The sample types live in core (core/samples.hpp); the io names stay valid.
+using imualign::GyroLog;
+using imualign::GyroLogLayout;
+using imualign::RateUnit;
 
 // Value of "key=value" in the '#' comment lines before the header (e.g. range_dps=450);
 // NaN when absent. Shared by the IMU log reader (imu_log.hpp).
@@ -45,15 +39,6 @@ double median_step_checked(const std::string& path, const std::vector<double>& t
 // InputError naming the missing column and the expected header.
 GyroLogLayout parse_gyro_header(std::string_view header, std::vector<std::string> comments, const std::string& file,
                                 std::size_t line);
-
-struct GyroLog {
-  std::string path;
-  GyroLogLayout layout;
-  std::vector<double> t_s;
-  std::vector<Eigen::Vector3d> rate_sensor_rad_s;  // measured gyro output, rad/s
-  std::vector<std::size_t> line;                   // file line of each sample, for messages
-  double sample_interval_s = 0.0;                  // median time step
-};
 
 struct GyroLogReadOptions {
   // A step longer than max_gap_factor times the median step is a gap (error). 0 disables.

@@ -26,19 +26,12 @@
 #include <string>
 #include <vector>
 
+#include "imualign/core/samples.hpp"
+
 namespace imualign::io {
 
-struct ImuLog {
-  std::string path;                                 // file (or "acc;gyro" for a pair)
-  std::vector<double> t_s;
-  std::vector<Eigen::Vector3d> accel_m_s2;          // measured specific force, sensor frame
-  std::vector<Eigen::Vector3d> gyro_rad_s;          // measured rate, sensor frame
-  std::vector<std::size_t> line;                    // file line of each sample
-  double sample_interval_s = 0.0;                   // median step (after any rebuild)
-  double accel_range_m_s2 = std::numeric_limits<double>::infinity();
-  double gyro_range_rad_s = std::numeric_limits<double>::infinity();
-  std::vector<std::string> notes;                   // what was done to the data (time rebuild)
-};
+// The sample type lives in core (core/samples.hpp); the io name stays valid.
+using imualign::ImuLog;
 
 struct ImuLogReadOptions {
   double standard_gravity_m_s2 = 9.80665;  // converts `_g` columns

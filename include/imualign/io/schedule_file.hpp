@@ -11,7 +11,7 @@
 #include <string>
 
 #include "imualign/io/json.hpp"
-#include "imualign/sim/schedule.hpp"
+#include "imualign/core/schedule.hpp"
 
 namespace imualign::io {
 

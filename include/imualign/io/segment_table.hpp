@@ -25,7 +25,7 @@
 #include <string>
 #include <vector>
 
-#include "imualign/calib/static_detection.hpp"
+#include "imualign/core/segments.hpp"
 #include "imualign/io/imu_log.hpp"
 
 namespace imualign::io {

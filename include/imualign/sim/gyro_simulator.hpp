@@ -8,6 +8,7 @@
 #include <functional>
 #include <vector>
 
+#include "imualign/core/samples.hpp"
 #include "imualign/core/sensor_model.hpp"
 #include "imualign/sim/gyro_noise.hpp"
 #include "imualign/sim/schedule.hpp"
@@ -26,12 +27,7 @@ struct GyroSimOptions {
   double vibration_hz = 0.0;
 };
 
-struct GyroSample {
-  double t_s = 0.0;
-  Eigen::Vector3d actual_omega_global_rad_s = Eigen::Vector3d::Zero();
-  Eigen::Vector3d measured_rad_s = Eigen::Vector3d::Zero();
-  bool saturated = false;
-};
+using imualign::GyroSample;  // lives in core/samples.hpp
 
 void simulate_rate_table(const RateTableSchedule& schedule, const GyroSimOptions& options,
                          const std::function<void(const GyroSample&)>& sink);

@@ -19,7 +19,7 @@
 #include <vector>
 
 #include "imualign/core/sensor_model.hpp"
-#include "imualign/io/imu_log.hpp"
+#include "imualign/core/samples.hpp"
 #include "imualign/sim/gyro_noise.hpp"
 
 namespace imualign::sim {
@@ -40,7 +40,7 @@ struct ImuPoseSimOptions {
 };
 
 struct ImuPoseSim {
-  io::ImuLog log;                           // measured samples, time t_k = k / fs
+  ImuLog log;                               // measured samples, time t_k = k / fs
   std::vector<int> pose;                    // per sample: pose index while static, -1 while moving
   std::vector<Eigen::Vector3d> f_body_m_s2; // true specific force per sample
   std::vector<Eigen::Vector3d> omega_body_rad_s;

@@ -1,12 +1,12 @@
 #include <Eigen/Dense>
-#include "imualign/sim/schedule.hpp"
+#include "imualign/core/schedule.hpp"
 
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
 #include <string>
 
-namespace imualign::sim {
+namespace imualign {
 
 namespace {
 std::string step_name(const RateTableSchedule& s, std::size_t i) {
@@ -103,4 +103,4 @@ std::string axis_name(const Eigen::Vector3d& axis) {
   return buf;
 }
 
-}  // namespace imualign::sim
+}  // namespace imualign
