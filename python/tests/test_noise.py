@@ -218,7 +218,7 @@ def test_white_noise_fit_recovers_known_arw(white_gyro):
 
 
 def test_averaging_time_worked_case():
-    """Spec worked case 3: ARW 0.3 deg/sqrt(h) alone gives 56.9 deg/h at tau = 0.1 s, below a
+    """docs/math.md worked case 3 (E50): ARW 0.3 deg/sqrt(h) alone gives 56.9 deg/h at tau = 0.1 s, below a
     62.8 deg/h target; closed form tau = (N / target)^2 = 0.0821 s, first 100 Hz grid tau 0.09 s."""
     t = ia.NoiseTerms()
     t.N = ia.NoiseTerm(ia.units.deg_rthr_to_rad_rts(0.3))

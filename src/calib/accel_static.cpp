@@ -85,7 +85,7 @@ struct FerrarisCounts {
   std::array<double, 3> rotation{};
 };
 
-// Spec 5.1 from the statistics; the outputs in the order of FerrarisResult::covariance.
+// docs/math.md E59-E60 from the statistics; the outputs in the order of FerrarisResult::covariance.
 FerrarisResult ferraris_from_stats(const FerrarisStats& x, const FerrarisCounts& n, const FerrarisOptions& o) {
   FerrarisResult out;
   Eigen::Matrix3d U_p, U_n, V_p, V_n;

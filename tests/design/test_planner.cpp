@@ -35,7 +35,7 @@ TEST(Planner, WorkedCase3RequiredNoise) {
 
 TEST(Planner, WorkedCase3AveragingTimeFromNoiseTerms) {
   GyroNoise n = adis16485_arw_only();
-  // Spec: tau = 0.1 s gives 56.9 deg/h for ARW 0.3 deg/sqrt(h).
+  // docs/math.md E50: tau = 0.1 s gives 56.9 deg/h for ARW 0.3 deg/sqrt(h).
   EXPECT_NEAR(units::rad_s_to_deg_h(n.allan_deviation_rad_s(0.1)), 56.9, 0.05);
   const double target = required_noise_rad_s(units::dps_to_rad_s(100.0), deg_to_rad(0.1), 10.0);
   // White noise only: sigma(tau) = N / sqrt(tau), so tau = (N / sigma)^2.

@@ -85,7 +85,7 @@ TEST(NoiseTerms, Slope_readouts_on_pure_lines) {
   }
 }
 
-// Spec section 4 worked case 3: ARW 0.3 deg/sqrt(h) gives 56.9 deg/h at tau = 0.1 s, below a
+// docs/math.md worked case 3 (E50): ARW 0.3 deg/sqrt(h) gives 56.9 deg/h at tau = 0.1 s, below a
 // 62.8 deg/h target; the crossing itself is at (0.3 * 60 / 62.8)^2 s.
 TEST(AveragingTime, Spec_worked_case_3) {
   const NoiseTerms t = terms(0, units::deg_rthr_to_rad_rts(0.3), 0, 0, 0);
