@@ -60,6 +60,14 @@ if(PKG_CONFIG_EXECUTABLE)
   if(NOT pc MATCHES "^${VERSION}\n" OR at_include EQUAL -1 OR NOT pc MATCHES "-limualign")
     message(FATAL_ERROR "pkg-config imualign gave: ${pc}")
   endif()
+  # The same consumer, built with nothing but the flags pkg-config gives.
+  execute_process(COMMAND ${CMAKE_COMMAND} -E env PKG_CONFIG_PATH=${PREFIX}/lib/pkgconfig
+                          ${PKG_CONFIG_EXECUTABLE} --cflags --libs imualign
+                  OUTPUT_VARIABLE flags OUTPUT_STRIP_TRAILING_WHITESPACE)
+  separate_arguments(flags UNIX_COMMAND "${flags}")
+  file(MAKE_DIRECTORY ${consumer_build})
+  step(${CXX} ${SOURCE_DIR}/consumer.cpp -DIMUALIGN_EXPECTED_VERSION="${VERSION}" ${flags} -o ${consumer_build}/consumer_pc)
+  step(${consumer_build}/consumer_pc)
 endif()
 # Only the installed prefix is searched: not the build tree, not the package registry.
 step(${CMAKE_COMMAND} -S ${SOURCE_DIR} -B ${consumer_build} -G ${GENERATOR} -DCMAKE_CXX_COMPILER=${CXX}
