@@ -60,6 +60,9 @@ target_include_directories(imualign PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+# (A source added straight to imualign, not to a module, still compiles, but outside the
+# graph's checks: add sources with target_sources(imualign_<module> ...).)
+target_include_directories(imualign PRIVATE $<BUILD_INTERFACE:${FAST_FLOAT_INCLUDE_DIR}>)
 target_link_libraries(imualign PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
                       PRIVATE imualign_warnings fmt::fmt Ceres::ceres PkgConfig::TOMLPLUSPLUS)
 target_compile_features(imualign PUBLIC cxx_std_20)
