@@ -6,10 +6,8 @@
 #include <stdexcept>
 
 #include "imualign/core/errors.hpp"
+#include "imualign/version.hpp"
 
-#ifndef IMUALIGN_VERSION
-#define IMUALIGN_VERSION "0.1.0"
-#endif
 
 namespace imualign {
 
@@ -25,7 +23,7 @@ SensorKind parse_sensor_kind(const std::string& name) {
 
 const char* si_unit(SensorKind kind) { return kind == SensorKind::kGyro ? "rad/s" : "m/s^2"; }
 
-const char* tool_version() { return IMUALIGN_VERSION; }
+const char* tool_version() { return kVersion; }
 
 void propagate_uncertainty(const Eigen::Matrix3d& M, const Eigen::Matrix<double, 12, 12>& covariance,
                            Eigen::Matrix3d& sigma_A, DecompositionSigma& sd) {

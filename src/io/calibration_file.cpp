@@ -7,6 +7,7 @@
 #include "imualign/core/errors.hpp"
 #include "imualign/core/units.hpp"
 #include "imualign/io/model_json.hpp"
+#include "imualign/version.hpp"
 
 namespace imualign::io {
 namespace {
@@ -269,7 +270,7 @@ Json imu_calibration_to_json(const ImuCalibration& c, const CalibrationExtras& e
   Json j;
   j["format"] = kFormat;
   j["version"] = kCalibrationFormatVersion;
-  j["created_by"] = std::string("imualign ") + tool_version();
+  j["created_by"] = kVersionString;
   j["frame"] = c.frame;
   j["suspect"] = c.suspect();
   if (c.gyro) j["gyro"] = triad_estimate_to_json(*c.gyro, extras.gyro);

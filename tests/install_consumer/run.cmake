@@ -30,6 +30,15 @@ file(GLOB py ${PREFIX}/lib/python3/dist-packages/imualign*.so)
 if(BUILD_PYTHON AND NOT py)
   message(FATAL_ERROR "the install lacks the Python module under lib/python3/dist-packages")
 endif()
+if(BUILD_PYTHON)
+  # The installed module imports from the prefix and reports the one version.
+  execute_process(COMMAND ${CMAKE_COMMAND} -E env PYTHONPATH=${PREFIX}/lib/python3/dist-packages
+                          /usr/bin/python3 -c "import imualign, sys; sys.stdout.write(imualign.__version__ + ' ' + imualign.__file__)"
+                  OUTPUT_VARIABLE pyv RESULT_VARIABLE rc ERROR_VARIABLE pyerr)
+  if(NOT rc EQUAL 0 OR NOT pyv MATCHES "^${VERSION} ${PREFIX}/")
+    message(FATAL_ERROR "installed Python module: exit ${rc}, '${pyv}' ${pyerr}; expected ${VERSION} from ${PREFIX}")
+  endif()
+endif()
 # The installed program runs and reports the one version.
 execute_process(COMMAND ${PREFIX}/bin/imualign --version OUTPUT_VARIABLE v RESULT_VARIABLE rc)
 if(NOT rc EQUAL 0 OR NOT v MATCHES "imualign ${VERSION}")
@@ -47,9 +56,18 @@ if(PKG_CONFIG_EXECUTABLE)
     endif()
     string(APPEND pc "${out}")
   endforeach()
-  if(NOT pc MATCHES "${VERSION}" OR NOT pc MATCHES "-I${PREFIX}/include" OR NOT pc MATCHES "-limualign")
+  string(FIND "${pc}" "-I${PREFIX}/lib/pkgconfig/../../include " at_include)
+  if(NOT pc MATCHES "^${VERSION}\n" OR at_include EQUAL -1 OR NOT pc MATCHES "-limualign")
     message(FATAL_ERROR "pkg-config imualign gave: ${pc}")
   endif()
+  # The same consumer, built with nothing but the flags pkg-config gives.
+  execute_process(COMMAND ${CMAKE_COMMAND} -E env PKG_CONFIG_PATH=${PREFIX}/lib/pkgconfig
+                          ${PKG_CONFIG_EXECUTABLE} --cflags --libs imualign
+                  OUTPUT_VARIABLE flags OUTPUT_STRIP_TRAILING_WHITESPACE)
+  separate_arguments(flags UNIX_COMMAND "${flags}")
+  file(MAKE_DIRECTORY ${consumer_build})
+  step(${CXX} ${SOURCE_DIR}/consumer.cpp -DIMUALIGN_EXPECTED_VERSION="${VERSION}" ${flags} -o ${consumer_build}/consumer_pc)
+  step(${consumer_build}/consumer_pc)
 endif()
 # Only the installed prefix is searched: not the build tree, not the package registry.
 step(${CMAKE_COMMAND} -S ${SOURCE_DIR} -B ${consumer_build} -G ${GENERATOR} -DCMAKE_CXX_COMPILER=${CXX}

@@ -73,7 +73,7 @@ struct TriadEstimate {
   Correction correction() const { return Correction{A, bias_si}; }
 };
 
-// The version of this build ("0.1.0"), for Provenance::tool_version.
+// The version of this build (kVersion of imualign/version.hpp), for Provenance::tool_version.
 const char* tool_version();
 
 // Propagates the 12x12 covariance of (M row-major, bias) to A = M^-1 and to the
