@@ -28,6 +28,8 @@ struct CalibrateFlags {
   bool estimate_bias = false;
   std::string segments = "schedule";
   double time_offset_s = NAN;
+  std::string schedule_offset = "auto";
+  double outlier_sigma = 6.0;
   double range_dps = NAN;
   double max_gap_factor = 1.5;
   bool earth_rate = false;
@@ -51,7 +53,16 @@ void print_summary(const CalibrateFlags& f, const io::GyroLog& log, const calib:
                 res.residual_rad_s(0) * kDegPerRad, res.residual_rad_s(1) * kDegPerRad,
                 res.residual_rad_s(2) * kDegPerRad, res.used ? "yes" : "no");
   }
-  std::printf("\n");
+  if (s.alignment.checked) std::printf("\n  time axis: %s\n", s.alignment.summary.c_str());
+  if (s.alignment.checked && s.alignment.determined) {
+    std::printf("  schedule offset %+.6f s +/- %.2g s (1 sigma), applied %+.6f s\n", s.alignment.found_offset_s,
+                s.alignment.sigma_offset_s, s.alignment.applied_offset_s);
+  }
+  std::printf("  outliers rejected: %zu in all (beyond %.3g sigma)", s.outliers.total, s.outliers.threshold_sigma);
+  for (const auto& g : segs) {
+    if (g.outliers > 0) std::printf(", step %d: %zu", g.step + 1, g.outliers);
+  }
+  std::printf("\n\n");
   print_estimate({r.model, r.A, r.sigma_M, r.sigma_A, r.sigma_b_rad_s, r.decomposition, r.sigma_decomposition});
   std::printf("  condition number %.4g", r.condition_number);
   if (r.dof > 0 && r.chi2.sum() > 0) {
@@ -59,6 +70,20 @@ void print_summary(const CalibrateFlags& f, const io::GyroLog& log, const calib:
   }
   std::printf("\n  residual check: %s\n", r.check.summary.c_str());
   for (const auto& n : r.notes) std::printf("  note: %s\n", n.c_str());
+}
+
+double parse_schedule_offset(const std::string& text) {
+  std::size_t used = 0;
+  double v = NAN;
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != text.size() || !std::isfinite(v)) {
+    throw std::invalid_argument("--schedule-offset: expected auto or a number of seconds, found '" + text + "'");
+  }
+  return v;
 }
 
 int run_calibrate(const CalibrateFlags& f) {
@@ -83,6 +108,11 @@ int run_calibrate(const CalibrateFlags& f) {
   o.calibration.suspect_p_value = f.suspect_p_value;
   if (f.segments == "auto") o.segmentation.mode = calib::SegmentationMode::kAuto;
   o.segmentation.time_offset_s = f.time_offset_s;
+  if (f.schedule_offset != "auto") {
+    o.alignment.mode = calib::ScheduleOffsetMode::kFixed;
+    o.alignment.fixed_offset_s = parse_schedule_offset(f.schedule_offset);
+  }
+  o.segmentation.outliers.threshold_sigma = f.outlier_sigma;
   o.segmentation.earth_rate = f.earth_rate;
   if (!std::isnan(f.range_dps)) o.segmentation.range_rad_s = units::dps_to_rad_s(f.range_dps);
   const calib::RateTableSession session = calib::calibrate_rate_table_log(log, schedule, o);
@@ -136,6 +166,14 @@ Subcommand add_calibrate(CLI::App& root) {
       ->capture_default_str()
       ->check(CLI::IsMember({"schedule", "auto"}));
   app->add_option("--time-offset-s", f->time_offset_s, "Log time t_s at which the schedule starts (default: first row)");
+  app->add_option("--schedule-offset", f->schedule_offset,
+                  "auto: find the offset of the log against the schedule from the ramps and apply it when significant; "
+                  "a number (s, e.g. 0): the schedule starts at --time-offset-s plus this, and the log must agree")
+      ->capture_default_str();
+  app->add_option("--outlier-sigma", f->outlier_sigma,
+                  "Reject samples farther than this many sigma of the segment's noise from its median")
+      ->capture_default_str()
+      ->check(CLI::Range(3.0, 1e6));
   app->add_flag("--earth-rate", f->earth_rate, "Compensate Earth rate (needs the schedule's site latitude)");
   app->add_option("--range-dps", f->range_dps, "Full-scale range for the saturation check (default: log metadata)")
       ->check(CLI::PositiveNumber);

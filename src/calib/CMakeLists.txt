@@ -3,6 +3,8 @@ target_sources(imualign PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/segment_noise.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/segmentation.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/rate_table_session.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/schedule_alignment.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/segment_outliers.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/static_detection.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/accel_static.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/angle_method.cpp

@@ -1,6 +1,8 @@
 #include "imualign/calib/segment_noise.hpp"
 
 #include <Eigen/Dense>
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -8,7 +10,7 @@
 namespace imualign::calib {
 
 SegmentNoiseFit fit_segment_noise(const std::vector<Eigen::Vector3d>& rate, const std::vector<Segment>& segments,
-                                  double dt) {
+                                  double dt, bool robust) {
   SegmentNoiseFit fit;
   // Pooled sums of squared differences of adjacent cluster means, per cluster size.
   std::vector<std::size_t> sizes;
@@ -22,6 +24,7 @@ SegmentNoiseFit fit_segment_noise(const std::vector<Eigen::Vector3d>& rate, cons
   std::vector<Eigen::Vector3d> sum_sq(sizes.size(), Eigen::Vector3d::Zero());
   std::vector<double> terms(sizes.size(), 0.0);
   std::vector<double> independent(sizes.size(), 0.0);
+  std::vector<std::array<std::vector<double>, 3>> pooled(robust ? sizes.size() : 0);
   std::vector<Eigen::Vector3d> cum;
   for (const auto& s : segments) {
     if (s.count < 8) continue;
@@ -35,6 +38,9 @@ SegmentNoiseFit fit_segment_noise(const std::vector<Eigen::Vector3d>& rate, cons
       for (std::size_t j = 0; j + 2 * m <= s.count; ++j) {
         const Eigen::Vector3d d = (cum[j + 2 * m] - 2.0 * cum[j + m] + cum[j]) / static_cast<double>(m);
         sum_sq[a] += d.cwiseAbs2();
+        if (robust) {
+          for (int ch = 0; ch < 3; ++ch) pooled[a][static_cast<std::size_t>(ch)].push_back(d(ch) * d(ch));
+        }
       }
       terms[a] += static_cast<double>(s.count - 2 * m + 1);
       independent[a] += static_cast<double>(s.count) / static_cast<double>(m);
@@ -48,6 +54,14 @@ SegmentNoiseFit fit_segment_noise(const std::vector<Eigen::Vector3d>& rate, cons
     for (Eigen::Index a = 0; a < n; ++a) {
       tau(a) = static_cast<double>(sizes[static_cast<std::size_t>(a)]) * dt;
       avar(a) = sum_sq[static_cast<std::size_t>(a)](ch) / (2.0 * terms[static_cast<std::size_t>(a)]);
+      if (robust) {
+        std::vector<double>& v = pooled[static_cast<std::size_t>(a)][static_cast<std::size_t>(ch)];
+        if (!v.empty()) {
+          auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+          std::nth_element(v.begin(), mid, v.end());
+          avar(a) = *mid / (2.0 * 0.454936423119572);  // median of chi2_1 = 0.4549
+        }
+      }
       any_noise = any_noise || avar(a) > 0;
     }
     if (!any_noise) continue;

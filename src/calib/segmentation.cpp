@@ -32,12 +32,6 @@ bool reads(const Eigen::Vector3d& mean, const Eigen::Vector3d& expected, const S
   return (mean - expected).norm() <= o.match_absolute_rad_s + o.match_relative * expected.norm();
 }
 
-Eigen::Vector3d mean_of(const io::GyroLog& log, std::size_t first, std::size_t count) {
-  Eigen::Vector3d m = Eigen::Vector3d::Zero();
-  for (std::size_t k = first; k < first + count; ++k) m += log.rate_sensor_rad_s[k];
-  return m / static_cast<double>(count);
-}
-
 // Robust per-sample noise level: median absolute first difference / (0.6745 sqrt 2), max over axes.
 double sample_noise(const io::GyroLog& log) {
   double worst = 0.0;
@@ -193,12 +187,14 @@ SegmentationResult segment_log(const io::GyroLog& log, const sim::RateTableSched
     res.notes.push_back(note.str());
   }
 
-  // Means, schedule check, saturation check.
-  double range = std::isnan(o.range_rad_s) ? log.layout.range_rad_s : o.range_rad_s;
+  // Means (glitch samples left out), schedule check, saturation check.
   for (Segment& s : segs) {
     s.t_begin_s = log.t_s[s.first];
     s.t_end_s = log.t_s[s.first + s.count - 1];
-    s.mean_measured_rad_s = mean_of(log, s.first, s.count);
+  }
+  res.outliers = reject_segment_outliers(log, segs, o.outliers);
+  double range = std::isnan(o.range_rad_s) ? log.layout.range_rad_s : o.range_rad_s;
+  for (Segment& s : segs) {
     const Eigen::Vector3d expected = commanded(schedule.steps[static_cast<std::size_t>(s.step)]);
     if (!reads(s.mean_measured_rad_s, expected, o)) {
       std::ostringstream msg;

@@ -96,6 +96,15 @@ Json calibration_to_json(const calib::RateTableSession& session, const std::vect
                 {"q_rad2", to_json(nf.q)},
                 {"r_rad2_s3", to_json(nf.r)}};
   j["time_offset_s"] = session.segmentation.time_offset_s;
+  {  // Time axis and outliers (issue 12): offset found from the ramps, its sigma, the one used.
+    const calib::ScheduleAlignment& al = session.alignment;
+    const bool found = al.checked && al.determined;
+    j["schedule_offset_mode"] = al.checked ? al.mode : std::string("none");
+    j["schedule_offset_s"] = found ? Json(al.found_offset_s) : Json(nullptr);
+    j["sigma_schedule_offset_s"] = found ? Json(al.sigma_offset_s) : Json(nullptr);
+    j["schedule_offset_applied_s"] = al.applied_offset_s;
+    j["outliers"] = {{"total", session.outliers.total}, {"threshold_sigma", session.outliers.threshold_sigma}};
+  }
   Json segs = Json::array();
   for (std::size_t k = 0; k < session.segmentation.segments.size(); ++k) {
     const calib::Segment& s = session.segmentation.segments[k];
@@ -105,6 +114,7 @@ Json calibration_to_json(const calib::RateTableSession& session, const std::vect
                     {"t_begin_s", s.t_begin_s},
                     {"t_end_s", s.t_end_s},
                     {"samples", s.count},
+                    {"outliers", s.outliers},
                     {"used", res.used},
                     {"omega_global_dps", vec_dps(s.omega_global_rad_s)},
                     {"mean_measured_dps", vec_dps(s.mean_measured_rad_s)},

@@ -74,8 +74,10 @@ imualign_cli_test(NAME apply.bad_calibration
 imualign_cli_test(NAME apply.wrong_format
   ARGS apply --calibration ${six} --in ${data}/nan.csv.ok --out apply_bad.csv
   EXIT 1 STDERR "format: expected \"imualign-calibration\", found \"imualign-schedule\"" MUST_NOT_EXIST apply_bad.csv)
-# The table ran +y at 100 deg/s, the schedule says 104: the segments still match (within
-# 10 %), but least squares cannot fit them: the result is written and flagged SUSPECT.
+# The table ran +y at 100 deg/s, the schedule says 100.3: the segments still match (within
+# 10 %), and the ramps (3 ms longer) are within the time-axis tolerance, but least squares
+# cannot fit them: the result is written and flagged SUSPECT. (At 104 deg/s the ramps are
+# 40 ms off the schedule and the time-axis check refuses the log: catalogue_timeaxis.cmake.)
 imualign_cli_test(NAME calibrate.suspect DEPENDS simulate.default
   ARGS calibrate --log sim_default.csv --schedule ${data}/rate_off_schedule.json --out cal_suspect.json
   EXIT 3 STDOUT "SUSPECT: the residuals on gyro" STDERR "SUSPECT \\(exit code 3\\)" MUST_EXIST cal_suspect.json)

@@ -1,11 +1,18 @@
 #pragma once
-// A whole rate-table calibration from a log and its schedule: segment the log, estimate
-// the noise of each segment mean from the log, solve. The pieces are segmentation.hpp,
-// segment_noise.hpp and rate_table.hpp; this is the path `imualign calibrate` takes.
+// A whole rate-table calibration from a log and its schedule: check the log's time axis
+// against the schedule and find the offset (schedule_alignment.hpp), segment the log,
+// reject outlier samples inside the segments (segment_outliers.hpp), estimate the noise
+// of each segment mean from the log (robustly), check that every window's rate is
+// constant, solve. The pieces are schedule_alignment.hpp, segmentation.hpp,
+// segment_outliers.hpp, segment_noise.hpp and rate_table.hpp; this is the path
+// `imualign calibrate` takes.
 #include <optional>
+#include <vector>
 
 #include "imualign/calib/rate_table.hpp"
+#include "imualign/calib/schedule_alignment.hpp"
 #include "imualign/calib/segment_noise.hpp"
+#include "imualign/calib/segment_outliers.hpp"
 #include "imualign/calib/segmentation.hpp"
 #include "imualign/io/gyro_log.hpp"
 #include "imualign/sim/schedule.hpp"
@@ -18,11 +25,19 @@ struct RateTableSessionOptions {
   // Noise of the segment means: from the log itself (default), or from known noise terms
   // (a static Allan analysis or the datasheet) via noise_fit_from_terms().
   std::optional<SegmentNoiseFit> noise;
+  // Time axis (schedule-times segmentation only): offset search and decision, and the
+  // window-constancy limit (also applied to automatic segments).
+  ScheduleAlignmentOptions alignment;
+  bool check_constancy = true;  // outliers: segmentation.outliers
+  bool robust_noise = true;  // median-based Allan variance for the noise fit (segment_noise.hpp)
 };
 
 struct RateTableSession {
-  SegmentationResult segmentation;  // segments carry their noise variance
+  SegmentationResult segmentation;  // segments carry their noise variance and outlier count
   SegmentNoiseFit noise;
+  ScheduleAlignment alignment;      // checked = false for automatic segmentation
+  OutlierReport outliers;           // = segmentation.outliers
+  std::vector<WindowConstancy> constancy;
   RateTableResult result;
 };
 

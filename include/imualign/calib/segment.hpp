@@ -20,6 +20,9 @@ struct Segment {
   // Variance of the error of mean_measured per channel, rad^2/s^2: the Allan variance at
   // the window length from the log's noise (see noise_estimate.hpp). 0 if unknown.
   Eigen::Vector3d noise_var_rad2_s2 = Eigen::Vector3d::Zero();
+  // Samples of the window left out of the mean as outliers (segment_outliers.hpp); the
+  // mean is over count - outliers samples.
+  std::size_t outliers = 0;
 };
 
 }  // namespace imualign::calib

@@ -29,8 +29,12 @@ struct SegmentNoiseFit {
 
 // rate_rad_s: the whole log's samples; segments index into it. Needs segments of at
 // least 8 samples; returns an all-zero fit for noise-free data.
+// robust: the Allan variance at each cluster size is the median of the pooled squared
+// differences / (2 * 0.4549) (the median of chi-squared with 1 dof) instead of their
+// mean, so that a ramp or a step inside one window, or a glitch, which disturbs a
+// minority of the differences, does not pass for noise (issue 12).
 SegmentNoiseFit fit_segment_noise(const std::vector<Eigen::Vector3d>& rate_rad_s, const std::vector<Segment>& segments,
-                                  double sample_interval_s);
+                                  double sample_interval_s, bool robust = false);
 
 // The same model from known noise terms (IEEE 952, spec section 4): quantisation Q (rad),
 // angle random walk N (rad/sqrt(s)), bias instability B (rad/s), rate random walk

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "imualign/calib/segment.hpp"
+#include "imualign/calib/segment_outliers.hpp"
 #include "imualign/io/gyro_log.hpp"
 #include "imualign/sim/schedule.hpp"
 
@@ -36,12 +37,16 @@ struct SegmentationOptions {
   // (fraction of its dwell).
   double smoothing_s = 0.2;
   double min_plateau_fraction = 0.9;
+  // Glitch samples inside the windows are left out of the means (segment_outliers.hpp),
+  // before the windows are checked against the schedule.
+  OutlierOptions outliers;
 };
 
 struct SegmentationResult {
   std::vector<Segment> segments;  // one per schedule step, in schedule order
   double time_offset_s = 0.0;     // log time of schedule t = 0 (estimated in auto mode)
   std::vector<std::string> notes;
+  OutlierReport outliers;         // samples left out of the segment means
 };
 
 SegmentationResult segment_log(const io::GyroLog& log, const sim::RateTableSchedule& schedule,
