@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <sstream>
 
@@ -21,6 +22,14 @@ std::string seconds(double s) {
   o.precision(4);
   o << s;
   return o.str();
+}
+
+// A log time to the millisecond (what the messages need; stable against noise).
+std::string ms(double t) {
+  char buf[64];
+  const double r = std::round(t * 1000.0) / 1000.0;
+  std::snprintf(buf, sizeof buf, "%.3f", r == 0.0 ? 0.0 : r);
+  return buf;
 }
 
 std::string offset_text(double tau, double sigma) {
@@ -213,10 +222,18 @@ ScheduleAlignment align_schedule(const io::GyroLog& log, const sim::RateTableSch
       }
       tau = best_tau;
     }
+    // A log that does not show the motion at all (a static table, the wrong log): the
+    // commanded rates fit it with a gain near 0 where a gyro gives about 1.
+    const Fit at = pf.fit(tau, stride);
+    const double gain = at.X.topRows<3>().norm() / std::sqrt(3.0);
+    if (!(gain > 0.5)) {
+      why << "the log does not show the schedule's motion (the commanded rates fit the measured ones with a gain of "
+          << seconds(gain) << " at best, a gyro gives about 1)";
+    }
     // Gauss-Newton on tau with M and b refitted at each step, at full resolution.
     const Eigen::Vector3d& wgt = pf.weights();
     double last_step = std::numeric_limits<double>::infinity();
-    for (int it = 0; it < 12; ++it) {
+    for (int it = 0; it < 12 && why.str().empty(); ++it) {
       const Fit f = pf.fit(tau, 1);
       if (f.n < 8) break;
       const Eigen::Matrix3d M = f.X.topRows<3>().transpose();
@@ -266,7 +283,7 @@ ScheduleAlignment align_schedule(const io::GyroLog& log, const sim::RateTableSch
   }
   al.found_offset_s = tau;
   std::string found = offset_text(al.found_offset_s, al.sigma_offset_s);
-  const std::string where = "schedule t = 0 at log t_s = " + seconds(t0) + " s";
+  const std::string where = "schedule t = 0 at log t_s = " + ms(t0) + " s";
   if (converged) {
     for (const auto& r : al.ramps) {
       const double d = r.offset_s - tau;
@@ -274,9 +291,10 @@ ScheduleAlignment align_schedule(const io::GyroLog& log, const sim::RateTableSch
         std::ostringstream msg;
         msg << "the ramps are not where the schedule says: the ramp " << (r.up ? "up to" : "down from") << " step "
             << r.step + 1 << " ('" << schedule.steps[static_cast<std::size_t>(r.step)].label << "') is "
-            << offset_text(d, r.sigma_s) << " off the common offset " << found << " (" << where
-            << "); the table did not follow this schedule's timing (another dwell, rate or acceleration?). Use the "
-               "schedule that was run, or --segments auto";
+            << ms(std::fabs(d)) << " s " << (d > 0 ? "later" : "earlier")
+            << " than the others put it; the table did not follow this schedule's timing (another dwell, rate or "
+               "acceleration?). Use the schedule that was run, or --segments auto (ramp offset "
+            << offset_text(r.offset_s, r.sigma_s) << ", common offset " << found << " from " << where << ")";
         throw InputError(log.path, 0, 0, msg.str());
       }
     }
@@ -302,10 +320,10 @@ ScheduleAlignment align_schedule(const io::GyroLog& log, const sim::RateTableSch
   if (o.mode == ScheduleOffsetMode::kAuto) {
     if (!al.determined) {
       std::ostringstream msg;
-      msg << "cannot determine the time offset between the schedule and the log (best fit " << found << " from "
-          << where << "): " << why.str()
+      msg << "cannot determine the time offset between the schedule and the log: " << why.str()
           << ". Give the log time of schedule t = 0 with --time-offset-s and use --schedule-offset 0 (the windows are "
-             "then only checked for constant rate), or --segments auto";
+             "then only checked for constant rate), or --segments auto (best fit "
+          << found << " from " << where << ")";
       throw InputError(log.path, 0, 0, msg.str());
     }
     al.significant = std::fabs(diff) > o.significance_sigma * al.sigma_offset_s;
@@ -317,10 +335,10 @@ ScheduleAlignment align_schedule(const io::GyroLog& log, const sim::RateTableSch
       if (al.significant) {
         std::ostringstream msg;
         msg << "the log does not start where --schedule-offset " << seconds(o.fixed_offset_s)
-            << " puts the schedule: the ramps put schedule t = 0 at log t_s = " << seconds(t0 + al.found_offset_s)
-            << " s (offset " << found << " from t_s = " << seconds(t0) << " s), " << seconds(std::fabs(diff)) << " s "
-            << (diff > 0 ? "later" : "earlier") << ". Use --schedule-offset auto, or --time-offset-s "
-            << seconds(t0 + al.found_offset_s) << " --schedule-offset 0";
+            << " puts the schedule: the ramps put schedule t = 0 at log t_s = " << ms(t0 + al.found_offset_s) << " s, "
+            << ms(std::fabs(diff)) << " s " << (diff > 0 ? "later" : "earlier") << ". Use --schedule-offset auto, or "
+            << "--time-offset-s " << ms(t0 + al.found_offset_s) << " --schedule-offset 0 (offset found " << found
+            << " from t_s = " << ms(t0) << " s)";
         throw InputError(log.path, 0, 0, msg.str());
       }
     }

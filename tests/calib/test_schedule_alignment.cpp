@@ -155,7 +155,8 @@ TEST(ScheduleAlignment, AStaticLogHasNoDeterminableOffset) {
   for (auto& st : still.steps) st.rate_rad_s = 0.0;
   const auto log = test::simulate_log(still, adis_like(24));
   const std::string msg = error_of([&] { calib::calibrate_rate_table_log(log, test::six_position(100.0, 10.0)); });
-  EXPECT_THAT(msg, HasSubstr("cannot determine the time offset between the schedule and the log"));
+  EXPECT_THAT(msg, HasSubstr("cannot determine the time offset between the schedule and the log: the log does not "
+                             "show the schedule's motion"));
 }
 
 TEST(ScheduleAlignment, ALongerDwellInTheLogPutsTheRampsOffTheSchedule) {
