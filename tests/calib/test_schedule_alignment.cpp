@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <functional>
 
 #include "imualign/calib/rate_table_session.hpp"
@@ -111,6 +112,7 @@ TEST(ScheduleAlignment, OffsetSweepGivesMWithinThreeSigmaOrRefuses) {
       EXPECT_GT(late, 2.95) << e.what();
     }
   }
+  std::printf("offset sweep: %d of 121 runs give M within 3 sigma, %d refused\n", ok, refused);
   EXPECT_GE(ok, 119);
   EXPECT_LE(refused, 2);
 }
@@ -221,4 +223,17 @@ TEST(SegmentOutliers, CleanDataGiveNoRejections) {
     total += calib::calibrate_rate_table_log(log, schedule).outliers.total;
   }
   EXPECT_EQ(total, 0u);
+}
+
+TEST(ScheduleAlignment, ARepeatingScheduleInALongerLogIsAmbiguous) {
+  // The schedule is the six positions twice; the log holds them three times: the schedule
+  // fits at 0 s and at one round (84 s) later alike, so the offset is not determined.
+  auto twice = test::six_position(100.0, 10.0);
+  const auto once = twice.steps;
+  twice.steps.insert(twice.steps.end(), once.begin(), once.end());
+  auto thrice = twice;
+  thrice.steps.insert(thrice.steps.end(), once.begin(), once.end());
+  const auto log = test::simulate_log(thrice, adis_like(27, 50.0));
+  const std::string msg = error_of([&] { calib::calibrate_rate_table_log(log, twice); });
+  EXPECT_THAT(msg, HasSubstr("cannot determine the time offset between the schedule and the log: the fit is ambiguous"));
 }
