@@ -83,6 +83,19 @@ struct Fit {
   std::size_t n = 0;
   Eigen::Matrix<double, 4, 3> X = Eigen::Matrix<double, 4, 3>::Zero();  // [M^T; b^T]
   double mean() const { return n ? chi2 / static_cast<double>(n) : std::numeric_limits<double>::infinity(); }
+  // M within 0.5 of the identity in every element: the gyro's axes are the table's, as
+  // the segmentation's "reads" check needs (within 10 %); this keeps the fit from mapping
+  // one step onto another by permuting axes (+x, +y of the schedule onto +y, +z of the log).
+  // Columns of M the schedule does not excite (no rotation about that axis) are not tested.
+  bool plausible() const {
+    if (n == 0) return false;
+    const Eigen::Matrix3d D = X.topRows<3>().transpose() - Eigen::Matrix3d::Identity();
+    for (int j = 0; j < 3; ++j) {
+      if (excited[j] && D.col(j).cwiseAbs().maxCoeff() > 0.5) return false;
+    }
+    return true;
+  }
+  std::array<bool, 3> excited{};
 };
 
 class ProfileFit {
@@ -111,6 +124,7 @@ class ProfileFit {
       ++f.n;
     }
     if (f.n < 8) return f;
+    for (int j = 0; j < 3; ++j) f.excited[static_cast<std::size_t>(j)] = S(j, j) > 1e-9 * S.topLeftCorner<3, 3>().trace();
     f.X = S.completeOrthogonalDecomposition().solve(Sg);
     const Eigen::Matrix<double, 4, 3> SX = S * f.X;
     double chi2 = 0.0;
@@ -188,17 +202,25 @@ ScheduleAlignment align_schedule(const io::GyroLog& log, const sim::RateTableSch
     why << "the schedule has no ramps to time the log by";
   } else {
     // Coarse scan over [lo, hi] on a subsample, then finer scans, then Gauss-Newton.
-    const std::size_t stride = std::max<std::size_t>(1, N / 20000);
+    // The fit only uses the samples inside the schedule's span.
+    const auto span_samples = static_cast<std::size_t>(sim::duration_s(schedule) / dt) + 1;
+    const std::size_t stride = std::max<std::size_t>(1, std::min(N, span_samples) / 20000);
     double h = std::min(min_ramp, min_dwell) / 4.0;
     if ((hi - lo) / h > 2000.0) h = (hi - lo) / 2000.0;
     const auto J = static_cast<std::size_t>(std::floor((hi - lo) / h)) + 1;
-    std::vector<double> cost(J);
+    std::vector<double> cost(J), raw(J);
     std::vector<std::size_t> nused(J);
+    bool any_plausible = false;
     for (std::size_t j = 0; j < J; ++j) {
       const Fit f = pf.fit(lo + static_cast<double>(j) * h, stride);
-      cost[j] = f.mean();
+      raw[j] = f.mean();
+      cost[j] = f.plausible() ? f.mean() : std::numeric_limits<double>::infinity();
+      any_plausible = any_plausible || f.plausible();
       nused[j] = f.n;
     }
+    // No offset with the gyro's axes along the table's: take the best fit anyway, the
+    // segmentation then says which window does not read its step.
+    if (!any_plausible) cost = raw;
     const std::size_t best = static_cast<std::size_t>(std::min_element(cost.begin(), cost.end()) - cost.begin());
     tau = lo + static_cast<double>(best) * h;
     // Rival: the lowest local minimum at least half a step period away.
@@ -206,7 +228,10 @@ ScheduleAlignment align_schedule(const io::GyroLog& log, const sim::RateTableSch
       const bool local = (j == 0 || cost[j] <= cost[j - 1]) && (j + 1 == J || cost[j] <= cost[j + 1]);
       if (!local || std::fabs(static_cast<double>(j) - static_cast<double>(best)) * h < 0.5 * min_period) continue;
       if (!std::isfinite(cost[best]) || cost[best] <= 0) continue;
-      const double d = (cost[j] - cost[best]) / cost[best] * static_cast<double>(nused[best]);
+      // Two offsets fit different samples, whose chi2 differ by about sqrt(2 n) by chance;
+      // a rival is a minimum within ambiguity_chi2 plus 5 of those.
+      const double n = static_cast<double>(nused[best]);
+      const double d = (cost[j] - cost[best]) / cost[best] * n - 5.0 * std::sqrt(2.0 * n);
       if (d < al.rival_delta_chi2) {
         al.rival_delta_chi2 = d;
         al.rival_offset_s = lo + static_cast<double>(j) * h;
@@ -214,10 +239,11 @@ ScheduleAlignment align_schedule(const io::GyroLog& log, const sim::RateTableSch
     }
     while (h > min_ramp / 4.0) {
       h /= 4.0;
-      const std::size_t s = std::max<std::size_t>(1, N / 50000);
+      const std::size_t s = std::max<std::size_t>(1, std::min(N, span_samples) / 50000);
       double best_cost = std::numeric_limits<double>::infinity(), best_tau = tau;
       for (int i = -4; i <= 4; ++i) {
-        const double c = pf.fit(tau + i * h, s).mean();
+        const Fit f = pf.fit(tau + i * h, s);
+        const double c = f.plausible() || !any_plausible ? f.mean() : std::numeric_limits<double>::infinity();
         if (c < best_cost) best_cost = c, best_tau = tau + i * h;
       }
       tau = best_tau;
@@ -306,7 +332,7 @@ ScheduleAlignment align_schedule(const io::GyroLog& log, const sim::RateTableSch
     if (al.ramp_dof > 0) al.sigma_offset_s *= std::sqrt(std::max(1.0, al.ramp_chi2 / al.ramp_dof));
     if (al.rival_delta_chi2 < o.ambiguity_chi2) {
       why << "the fit is ambiguous: an offset of " << seconds(al.rival_offset_s) << " s fits nearly as well (delta chi2 "
-          << seconds(al.rival_delta_chi2) << "), the schedule repeats itself";
+          << seconds(al.rival_delta_chi2) << " beyond chance), the schedule repeats itself";
     } else if (!(3.0 * al.sigma_offset_s <= al.tolerance_s)) {
       why << "its 3-sigma uncertainty exceeds the " << seconds(al.tolerance_s)
           << " s a window edge may be off (too few or too noisy ramps)";

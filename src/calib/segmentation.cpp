@@ -187,7 +187,7 @@ SegmentationResult segment_log(const io::GyroLog& log, const sim::RateTableSched
     res.notes.push_back(note.str());
   }
 
-  // Means (glitch samples left out), schedule check, saturation check.
+  // Means (glitch samples left out), schedule check, saturation check, outlier count check.
   for (Segment& s : segs) {
     s.t_begin_s = log.t_s[s.first];
     s.t_end_s = log.t_s[s.first + s.count - 1];
@@ -217,6 +217,14 @@ SegmentationResult segment_log(const io::GyroLog& log, const sim::RateTableSched
           }
         }
       }
+    }
+    if (static_cast<double>(s.outliers) > o.outliers.max_fraction * static_cast<double>(s.count)) {
+      std::ostringstream msg;
+      msg << s.outliers << " of the " << s.count << " samples inside " << step_name(schedule, s.step)
+          << " lie beyond " << o.outliers.threshold_sigma << " sigma of the noise from their neighbours (more than "
+          << 100.0 * o.outliers.max_fraction
+          << " %): the window is disturbed (spikes, a bad connection, interference), not a few glitches. Re-record it";
+      throw InputError(log.path, log.line[s.first], 0, msg.str());
     }
   }
   // Reference rates: the step's commanded rate, plus the Earth rate seen by the platform

@@ -237,3 +237,29 @@ TEST(ScheduleAlignment, ARepeatingScheduleInALongerLogIsAmbiguous) {
   const std::string msg = error_of([&] { calib::calibrate_rate_table_log(log, twice); });
   EXPECT_THAT(msg, HasSubstr("cannot determine the time offset between the schedule and the log: the fit is ambiguous"));
 }
+
+TEST(SegmentOutliers, AWindowFullOfSpikesIsRefusedNotCleaned) {
+  // Every 20th sample of the window of step 4 is a spike: 5 % of the window, beyond the
+  // 1 % that passes for glitches.
+  const PaddedSession p = padded_session(32);
+  io::GyroLog log = shifted(p, 0.0);
+  for (std::size_t k = 0; k < log.t_s.size(); ++k) {
+    if (log.t_s[k] > 46.0 && log.t_s[k] < 54.0 && k % 20 == 0) log.rate_sensor_rad_s[k](1) += units::dps_to_rad_s(3.0);
+  }
+  const std::string msg = error_of([&] { calib::calibrate_rate_table_log(log, p.schedule); });
+  EXPECT_THAT(msg, HasSubstr("samples inside step 4 ('-y') lie beyond 6 sigma of the noise from their neighbours"));
+}
+
+TEST(ScheduleAlignment, PermutedAxesDoNotMakeARival) {
+  // The schedule +x, -x, +y, -y against a six-position log: 28 s later the log shows
+  // +y, -y, +z, -z, which a free M fits as well by permuting the axes; the gyro's axes
+  // are the table's (within 0.5), so the offset is 0.
+  const auto run = test::six_position(100.0, 10.0);
+  auto four = run;
+  four.steps.resize(4);
+  const auto log = test::simulate_log(run, adis_like(28, 50.0));
+  const auto al = calib::align_schedule(log, four, log.t_s.front());
+  ASSERT_TRUE(al.determined) << al.summary;
+  EXPECT_NEAR(al.found_offset_s, 0.0, 3.0 * al.sigma_offset_s);
+  EXPECT_FALSE(al.significant);
+}

@@ -22,6 +22,9 @@ namespace imualign::calib {
 struct OutlierOptions {
   bool enabled = true;
   double threshold_sigma = 6.0;  // rejection threshold, in sigma of the segment's noise
+  // More rejected samples than this fraction of a window is not a glitch but a disturbed
+  // window: segmentation refuses it (InputError naming the step).
+  double max_fraction = 0.01;
 };
 
 struct OutlierReport {
