@@ -19,6 +19,8 @@ endfunction()
 timeaxis_make(late drop -DROWS=240)
 timeaxis_make(early prepend -DROWS=300)
 timeaxis_make(ramp ramp -DROWS=200 -DFROM=6600)
+timeaxis_make(spikes spikes -DROWS=1600 -DFROM=9000 -DEVERY=20)
+timeaxis_make(glitch spikes -DROWS=1 -DFROM=4000 -DEVERY=1)
 
 # bad_input for logs made in cli_work: exact message after the log's name, exit code, no output.
 function(timeaxis_bad_input name exit_code log dep message)
@@ -42,6 +44,8 @@ timeaxis_bad_input(not_determinable 1 timeaxis_static.csv timeaxis.simulate_stat
   ": cannot determine the time offset between the schedule and the log: the log does not show the schedule's motion (the commanded rates fit the measured ones with a gain of ")
 timeaxis_bad_input(ramp_inside 1 timeaxis_ramp.csv timeaxis.make_ramp
   ":6203: the rate inside the window of step 3 ('+y 100 dps', t_s = [31, 41] s) is not constant: its ")
+timeaxis_bad_input(spiky_window 1 timeaxis_spikes.csv timeaxis.make_spikes
+  ":9003: 80 of the 2001 samples inside step 4 ('-y 100 dps') lie beyond 6 sigma of the noise from their neighbours (more than 1 %): the window is disturbed (spikes, a bad connection, interference), not a few glitches. Re-record it")
 timeaxis_bad_input(ramps_off_schedule 1 timeaxis_sim.csv timeaxis.simulate
   ": the ramps are not where the schedule says: the ramp "
   --schedule ${IMUALIGN_SOURCE}/tests/cli/catalogue/timeaxis_rate_104_schedule.json)
@@ -65,3 +69,8 @@ imualign_cli_test(NAME timeaxis.early_auto DEPENDS timeaxis.make_early
 imualign_cli_test(NAME timeaxis.on_time DEPENDS timeaxis.simulate
   ARGS calibrate --log timeaxis_sim.csv --schedule ${ta_six} --schedule-offset 0
   STDOUT "agrees with --schedule-offset 0.*outliers rejected: 0 in all")
+# One glitch sample of +3 deg/s (about 40 sigma at 200 Hz) inside the window of step 2: left out and counted.
+imualign_cli_test(NAME timeaxis.glitch DEPENDS timeaxis.make_glitch
+  ARGS calibrate --log timeaxis_glitch.csv --schedule ${ta_six} --out timeaxis_glitch_cal.json
+  STDOUT "outliers rejected: 1 in all \\(beyond 6 sigma\\), step 2: 1"
+  MUST_EXIST timeaxis_glitch_cal.json)
