@@ -128,6 +128,7 @@ int run_calibrate(const CalibrateFlags& f) {
       print_truth_comparison(f.truth, {r.model, r.A, r.sigma_M, r.sigma_A, r.sigma_b_rad_s, r.decomposition, r.sigma_decomposition});
     }
   }
+  std::fflush(stdout);  // the summary first: a combined stdout/stderr must not split its lines
   if (!f.out.empty()) std::fprintf(stderr, "calibrate: wrote %s\n", f.out.c_str());
   return suspect_exit_code("calibrate", session.result.suspect);
 }
