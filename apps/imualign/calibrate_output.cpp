@@ -24,6 +24,15 @@ io::CalibrationExtras rate_table_extras(const calib::RateTableSession& session) 
                      {"q_rad2", io::to_json(nf.q)},
                      {"r_rad2_s3", io::to_json(nf.r)}};
   x.gyro["time_offset_s"] = session.segmentation.time_offset_s;
+  {  // Time axis and outliers (issue 12): offset found from the ramps, its sigma, the one used.
+    const calib::ScheduleAlignment& al = session.alignment;
+    const bool found = al.checked && al.determined;
+    x.gyro["schedule_offset_mode"] = al.checked ? al.mode : std::string("none");
+    x.gyro["schedule_offset_s"] = found ? io::Json(al.found_offset_s) : io::Json(nullptr);
+    x.gyro["sigma_schedule_offset_s"] = found ? io::Json(al.sigma_offset_s) : io::Json(nullptr);
+    x.gyro["schedule_offset_applied_s"] = al.applied_offset_s;
+    x.gyro["outliers"] = {{"total", session.outliers.total}, {"threshold_sigma", session.outliers.threshold_sigma}};
+  }
   io::Json segs = io::Json::array();
   for (std::size_t k = 0; k < session.segmentation.segments.size(); ++k) {
     const calib::Segment& s = session.segmentation.segments[k];
@@ -33,6 +42,7 @@ io::CalibrationExtras rate_table_extras(const calib::RateTableSession& session) 
                     {"t_begin_s", s.t_begin_s},
                     {"t_end_s", s.t_end_s},
                     {"samples", s.count},
+                    {"outliers", s.outliers},
                     {"used", res.used},
                     {"omega_global_dps", vec_deg(s.omega_global_rad_s)},
                     {"mean_measured_dps", vec_deg(s.mean_measured_rad_s)},
