@@ -53,8 +53,7 @@ void print_estimate(const EstimateView& e) {
 }
 
 void print_truth_comparison(const std::string& truth_path, const EstimateView& r) {
-  const io::Json t = io::read_json_file(truth_path);
-  const TriadModel truth = io::read_model(t, truth_path);
+  const TriadModel truth = io::read_model_file(truth_path);
   const MisalignmentDecomposition td = decompose(truth.M);
   std::printf("\nEstimate vs truth (%s)\n", truth_path.c_str());
   std::printf("  %-22s %14s %14s %12s %12s %8s\n", "quantity", "truth", "estimate", "error", "1 sigma", "err/sig");

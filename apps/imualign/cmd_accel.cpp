@@ -59,6 +59,7 @@ int run_accel(const AccelFlags& f) {
   if (f.log.empty()) throw std::invalid_argument("give --imucal (Ferraris session) or --log (IMU CSV)");
   io::ImuLogReadOptions ro;
   ro.rebuild_time = f.rebuild_time;
+  ro.gravity_check_m_s2 = f.gravity_m_s2;  // the units check against the local gravity
   const io::ImuLog log = io::read_imu_csv(f.log, ro);
   const auto d = calib::detect_static_intervals(log);
   calib::check_static_intervals(log, d.intervals);

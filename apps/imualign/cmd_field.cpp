@@ -57,6 +57,7 @@ void print_metrics(const char* name, const calib::FieldMetrics& m) {
 int run_field(const FieldFlags& f) {
   io::ImuLogReadOptions ro;
   ro.rebuild_time = f.rebuild_time;
+  ro.gravity_check_m_s2 = f.gravity_m_s2;  // the units check against the local gravity
   if (f.log.empty() == f.imu_tk_acc.empty()) throw std::invalid_argument("give --log, or --imu-tk-acc with --imu-tk-gyro");
   const io::ImuLog log = f.log.empty() ? io::read_imu_tk_pair(f.imu_tk_acc, f.imu_tk_gyro, ro) : io::read_imu_csv(f.log, ro);
   calib::FieldCalibrationOptions o;

@@ -51,7 +51,7 @@ int run_impact(const ImpactFlags& f) {
       M = compose_from_direction_angles(Eigen::Vector3d::Ones(), phi * units::kRadPerDeg);  // (E16-E18)
       source = "--phi-deg";
     } else {
-      M = io::read_model(io::read_json_file(f.model), f.model).M;
+      M = io::read_model_file(f.model).M;
       source = f.model;
     }
     r = design::evaluate_impact(M, maneuver);

@@ -75,7 +75,7 @@ int run_plan(const PlanFlags& f) {
   o.rest_s = f.rest_s;
   o.sample_rate_hz = f.sample_rate_hz;
   o.calibration.method = calib::parse_method(f.method);
-  if (!f.nominal_model.empty()) o.M_nominal = io::read_model(io::read_json_file(f.nominal_model), f.nominal_model).M;
+  if (!f.nominal_model.empty()) o.M_nominal = io::read_model_file(f.nominal_model).M;
   if (f.verify == 1 || f.verify < 0) throw std::invalid_argument("--verify: need at least 2 runs");
 
   const design::Plan p = design::make_plan(noise, o);

@@ -1,4 +1,5 @@
 // imualign simulate: a gyro triad on a rate table -> log CSV + truth JSON.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -30,8 +31,19 @@ struct SimulateFlags {
   double vibration_hz = 0.0;
   bool noise_free = false;
   int decimals = 9;
+  double max_output_mb = 2000.0;
   bool quiet = false;
 };
+
+// Size of the log GyroLogWriter will write, in MB (1e6 bytes), before anything is written:
+// one row per sample, time with 9 decimals, three rates with `decimals` decimals and up to
+// 4 integer digits and a sign (+/-9999 deg/s).
+double expected_log_mb(double total_s, double sample_rate_hz, int decimals) {
+  const double rows = std::floor(total_s * sample_rate_hz) + 1.0;
+  const double time_digits = std::floor(std::log10(std::max(total_s, 1.0))) + 1.0;
+  const double row_bytes = (time_digits + 1.0 + 9.0) + 3.0 * (1.0 + 1.0 + 4.0 + 1.0 + decimals) + 1.0;
+  return rows * row_bytes / 1e6;
+}
 
 // Preset parameters of an IMU class. ADIS16485: datasheet ARW 0.3 deg/sqrt(h), in-run bias
 // stability 6.25 deg/h, +/-450 deg/s, 32-bit output LSB 0.02/2^16 deg/s; misalignment as
@@ -94,6 +106,15 @@ int run_simulate(const SimulateFlags& f) {
     if (!(o.vibration_hz > 0)) throw std::invalid_argument("--vibration-dps needs --vibration-hz > 0");
   }
   const double total_s = sim::duration_s(schedule);
+  const double expected_mb = expected_log_mb(total_s, f.sample_rate_hz, f.decimals);
+  if (!(expected_mb <= f.max_output_mb)) {
+    char msg[512];
+    std::snprintf(msg, sizeof msg,
+                  "%s: the schedule lasts %.6g s; at %g Hz the log would be about %.4g MB, more than --max-output-mb %g "
+                  "(check the schedule's dwell_s, or raise the limit)",
+                  f.schedule.c_str(), total_s, f.sample_rate_hz, expected_mb, f.max_output_mb);
+    throw std::invalid_argument(msg);
+  }
   char meta[256];
   std::snprintf(meta, sizeof meta, "imualign-log v1 source=simulate imu=%s sample_rate_hz=%.17g seed=%llu",
                 f.imu.c_str(), f.sample_rate_hz, f.seed);
@@ -170,6 +191,10 @@ Subcommand add_simulate(CLI::App& root) {
   app->add_option("--vibration-dps", flags->vibration_dps, "Platform vibration amplitude x,y,z, deg/s (sinusoidal)");
   app->add_option("--vibration-hz", flags->vibration_hz, "Platform vibration frequency, Hz")->check(CLI::PositiveNumber);
   app->add_option("--decimals", flags->decimals, "Digits after the point for rates")->capture_default_str()->check(CLI::Range(0, 12));
+  app->add_option("--max-output-mb", flags->max_output_mb,
+                  "Refuse a schedule whose log would be larger than this, MB (estimated before writing)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   app->add_flag("-q,--quiet", flags->quiet, "No progress bar");
   return {app, [flags] { return run_simulate(*flags); }};
 }

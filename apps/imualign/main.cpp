@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "cli_util.hpp"
 #include "command.hpp"
 #include "imualign/core/errors.hpp"
 
@@ -31,6 +32,8 @@ int main(int argc, char** argv) {
       imualign::cli::add_export(root),
       imualign::cli::add_allan(root),
   };
+  imualign::cli::use_strict_numbers(root);
+  imualign::cli::guard_unusual_gravity(root);
   try {
     root.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -10,6 +10,7 @@
 #include "imualign/core/decomposition.hpp"
 #include "imualign/core/errors.hpp"
 #include "imualign/core/units.hpp"
+#include "imualign/io/column_units.hpp"
 #include "imualign/io/csv.hpp"
 #include "imualign/io/gyro_log.hpp"
 #include "imualign/sim/gyro_simulator.hpp"
@@ -17,16 +18,11 @@
 namespace imualign::design {
 namespace {
 
-// Factor to rad/s for a deviation column named with a unit suffix, or 0 if it has none.
+// Factor to rad/s for a deviation column named with a rate unit of the column-unit table
+// (io/column_units.hpp), or 0 if it has none.
 double deviation_unit_to_rad_s(const std::string& name) {
-  const auto ends = [&](const char* suffix) {
-    const std::string s(suffix);
-    return name.size() > s.size() && name.compare(name.size() - s.size(), s.size(), s) == 0;
-  };
-  if (ends("_deg_h")) return units::deg_h_to_rad_s(1.0);
-  if (ends("_deg_s") || ends("_dps")) return units::dps_to_rad_s(1.0);
-  if (ends("_rad_s")) return 1.0;
-  return 0.0;
+  const io::ColumnName c = io::classify_column(name);
+  return c.unit != nullptr && c.unit->quantity == io::Quantity::kAngularRate ? c.unit->to_si : 0.0;
 }
 
 std::string format_deg_h(double rad_s) {

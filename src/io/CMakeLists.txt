@@ -1,5 +1,7 @@
 target_sources(imualign PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/csv.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/number.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/column_units.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/gyro_log.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/imu_log.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/atomic_file.cpp

@@ -101,8 +101,7 @@ struct RowParser {
     const char* first = begin[c];
     const char* last = end[c];
     double v = 0.0;
-    if (first < last && *first == '+') ++first;
-    const auto res = fast_float::from_chars(first, last, v);
+    const auto res = fast_float::from_chars(first, last, v);  // anything unusual goes to the strict reader below
     if (first == last || res.ec != std::errc() || res.ptr != last || !std::isfinite(v)) {
       // Slow path for the message.
       parse_finite(std::string_view(begin[c], static_cast<std::size_t>(end[c] - begin[c])), path, line,

@@ -1,6 +1,5 @@
 #include "imualign/io/csv.hpp"
 
-#include <fast_float/fast_float.h>
 #include <sys/stat.h>
 
 #include <algorithm>
@@ -12,6 +11,7 @@
 
 #include "imualign/core/errors.hpp"
 #include "imualign/io/gyro_log.hpp"
+#include "imualign/io/number.hpp"
 
 namespace imualign::io {
 
@@ -97,23 +97,22 @@ void split_fields(std::string_view line, std::vector<std::string_view>& fields, 
 
 double parse_finite(std::string_view field, const std::string& file, std::size_t line, std::size_t column,
                     std::string_view column_name) {
-  const auto where = [&](const std::string& what) {
-    return InputError(file, line, column, "column '" + std::string(column_name) + "': " + what);
-  };
-  if (field.empty()) throw where("empty field, expected a number");
   double v = 0.0;
-  const char* first = field.data();
-  const char* last = first + field.size();
-  if (*first == '+') ++first;  // fast_float refuses a leading '+'; we accept it
-  const auto res = fast_float::from_chars(first, last, v);
-  if (res.ec != std::errc() || res.ptr != last) {
-    const std::string shown = printable(field.substr(0, 40));
-    if (field.front() == '"' || field.front() == '\'') {
-      throw where("expected a number, found " + shown + " (quoted fields are not supported: write plain numbers)");
-    }
-    throw where("expected a number, found '" + shown + "'");
+  const NumberStatus status = read_number(field, v);
+  if (status != NumberStatus::kOk) {
+    throw InputError(file, line, column, "column '" + std::string(column_name) + "': " + describe_number_problem(status, field));
   }
-  if (!std::isfinite(v)) throw where("expected a finite number, found '" + printable(field.substr(0, 40)) + "'");
+  return v;
+}
+
+long long parse_integer_field(std::string_view field, const std::string& file, std::size_t line, std::size_t column,
+                              std::string_view column_name, long long lo, long long hi) {
+  long long v = 0;
+  const NumberStatus status = read_integer(field, lo, hi, v);
+  if (status != NumberStatus::kOk) {
+    throw InputError(file, line, column,
+                     "column '" + std::string(column_name) + "': " + describe_number_problem(status, field, lo, hi));
+  }
   return v;
 }
 

@@ -10,29 +10,97 @@
 #include "imualign/core/errors.hpp"
 #include "imualign/core/units.hpp"
 #include "imualign/io/atomic_file.hpp"
+#include "imualign/io/column_units.hpp"
 #include "imualign/io/csv.hpp"
+#include "imualign/io/number.hpp"
 
 namespace imualign::io {
 
 double GyroLogLayout::to_rad_s() const { return unit == RateUnit::kDegPerSecond ? units::kRadPerDeg : 1.0; }
 
-// Reads "key=value" tokens from comment lines; returns NaN when the key is absent.
-double log_metadata_value(const std::vector<std::string>& comments, std::string_view key) {
+// Reads "key=value" tokens from comment lines; returns NaN when the key is absent. The
+// value goes through the shared number reader; a malformed or repeated value is an error.
+double log_metadata_value(const std::vector<std::string>& comments, std::string_view key, const std::string& file) {
+  double found = std::nan("");
+  std::string first_text;
   for (const std::string& c : comments) {
     std::size_t pos = 0;
     while ((pos = c.find(key, pos)) != std::string::npos) {
       const bool starts_token = pos == 0 || c[pos - 1] == ' ' || c[pos - 1] == '#' || c[pos - 1] == '\t';
       const std::size_t v = pos + key.size();
       if (starts_token && v < c.size() && c[v] == '=') {
+        const std::size_t stop = c.find_first_of(" \t", v + 1);
+        const std::string_view text = std::string_view(c).substr(v + 1, stop == std::string::npos ? std::string::npos : stop - v - 1);
         double out = 0.0;
-        const char* first = c.data() + v + 1;
-        const auto res = std::from_chars(first, c.data() + c.size(), out);
-        if (res.ec == std::errc() && std::isfinite(out)) return out;
+        const NumberStatus status = read_number(text, out);
+        if (status != NumberStatus::kOk) {
+          throw InputError(file, 0, 0,
+                           "header comment '" + std::string(key) + "=" + printable(text.substr(0, 40)) +
+                               "': " + describe_number_problem(status, text));
+        }
+        if (!std::isnan(found)) {
+          throw InputError(file, 0, 0,
+                           "header comment: '" + std::string(key) + "' is given twice (" + first_text + " and " +
+                               std::string(text) + "); a log states its metadata once");
+        }
+        found = out;
+        first_text = std::string(text);
       }
       pos = v;
     }
   }
-  return std::nan("");
+  return found;
+}
+
+void check_sample_rate_metadata(const std::vector<std::string>& comments, const std::string& file, double sample_interval_s,
+                                std::size_t line) {
+  const double stated = log_metadata_value(comments, "sample_rate_hz", file);
+  if (std::isnan(stated)) return;
+  if (!(stated > 0)) throw InputError(file, 0, 0, "header comment: sample_rate_hz must be positive");
+  const double measured = 1.0 / sample_interval_s;
+  if (std::fabs(measured / stated - 1.0) > kSampleRateTolerance) {
+    std::ostringstream msg;
+    msg.precision(6);
+    msg << "column 't_s': the time stamps give " << measured << " Hz (median step " << sample_interval_s
+        << " s) but the header states sample_rate_hz=" << stated << " (more than " << kSampleRateTolerance * 100
+        << " % apart)";
+    const double ratio = measured / stated;
+    if (std::fabs(ratio * 1000.0 - 1.0) < 0.05) msg << "; are the time stamps in milliseconds? t_s is in seconds";
+    else if (std::fabs(ratio / 1000.0 - 1.0) < 0.05) msg << "; are the time stamps in kiloseconds or the rate in mHz?";
+    msg << ". Fix the header or the time column";
+    throw InputError(file, line, 1, msg.str());
+  }
+}
+
+void check_sample_interval_plausible(const std::string& file, double sample_interval_s, std::size_t line) {
+  if (sample_interval_s <= kMaxPlausibleSampleInterval_s) return;
+  std::ostringstream msg;
+  msg.precision(6);
+  msg << "column 't_s': the median time step is " << sample_interval_s << " s (" << 1.0 / sample_interval_s
+      << " Hz), slower than any inertial log (at most " << kMaxPlausibleSampleInterval_s
+      << " s); are the time stamps in milliseconds? t_s is in seconds";
+  throw InputError(file, line, 1, msg.str());
+}
+
+void check_not_raw_counts(const std::string& file, const std::vector<Eigen::Vector3d>& values_si,
+                          const std::vector<std::size_t>& line, double si_to_file, const std::string& what,
+                          const std::string& column) {
+  if (values_si.size() < 50) return;
+  double largest = 0.0;
+  for (const Eigen::Vector3d& v : values_si) {
+    for (int k = 0; k < 3; ++k) {
+      const double x = v(k) * si_to_file;
+      if (std::fabs(x - std::round(x)) > 1e-6 * std::max(1.0, std::fabs(x))) return;
+      largest = std::max(largest, std::fabs(x));
+    }
+  }
+  if (largest < 2.0) return;
+  std::ostringstream msg;
+  msg << "column '" << column << "': every " << what << " value of the " << values_si.size()
+      << " rows is a whole number (largest " << largest
+      << "): these look like raw sensor counts, not the unit the column names; convert them with the sensor's scale "
+         "factor first";
+  throw InputError(file, line.front(), 0, msg.str());
 }
 
 double median_step_checked(const std::string& path, const std::vector<double>& t_s, const std::vector<std::size_t>& line,
@@ -90,14 +158,25 @@ GyroLogLayout parse_gyro_header(std::string_view header, std::vector<std::string
     const auto it = std::find(layout.columns.begin(), layout.columns.end(), name);
     return it == layout.columns.end() ? -1 : it - layout.columns.begin();
   };
-  const auto missing = [&](const std::string& what) {
+  const auto missing = [&](const std::string& what, const std::string& after = "") {
     std::ostringstream msg;
     msg << "header: " << what << "; expected a header like '" << kGyroHeaderExample
-        << "' (rates in _dps or _rad_s), found '" << printable(header.substr(0, 120)) << "'";
+        << "' (rates in _dps or _rad_s), found '" << printable(header.substr(0, 120)) << "'" << after;
     return InputError(file, line, 0, msg.str());
   };
   const std::ptrdiff_t t = find("t_s");
-  if (t < 0) throw missing("missing column 't_s' (time in seconds)");
+  if (t < 0) {
+    // Name the time column that is there, if any (t_ms, time_s ...).
+    std::string other;
+    for (const std::string& c : layout.columns) {
+      if (classify_column(c).sensor == ColumnSensor::kTime) other = c;
+    }
+    throw missing("missing column 't_s' (time in seconds)",
+                  other.empty() ? std::string()
+                                : "; column '" + printable(other) +
+                                      "' is read as time only when it is named t_s, in seconds (convert other units first)");
+  }
+  check_log_header(layout.columns, offsets, file, line);
   layout.t_column = static_cast<std::size_t>(t);
   const char* axes[3] = {"x", "y", "z"};
   for (const auto& [suffix, unit] : {std::pair{std::string("_dps"), RateUnit::kDegPerSecond},
@@ -112,7 +191,7 @@ GyroLogLayout parse_gyro_header(std::string_view header, std::vector<std::string
     }
     if (found == 3) {
       layout.unit = unit;
-      const double range_dps = log_metadata_value(layout.comments, "range_dps");
+      const double range_dps = log_metadata_value(layout.comments, "range_dps", file);
       if (std::isfinite(range_dps) && range_dps > 0) layout.range_rad_s = units::dps_to_rad_s(range_dps);
       return layout;
     }
@@ -120,6 +199,28 @@ GyroLogLayout parse_gyro_header(std::string_view header, std::vector<std::string
       throw missing("only " + std::to_string(found) + " of the columns gyro_x" + suffix + ", gyro_y" + suffix +
                     ", gyro_z" + suffix + " present");
     }
+  }
+  // No triad in a unit this format takes: say what the gyro columns are.
+  std::string seen;
+  for (const std::string& c : layout.columns) {
+    const ColumnName n = classify_column(c);
+    if (n.sensor != ColumnSensor::kGyro || n.axis < 0) continue;
+    if (!seen.empty()) seen += ", ";
+    seen += "'";
+    seen += printable(c);
+    seen += "' (";
+    if (n.unit != nullptr) {
+      seen += n.unit->text;
+    } else {
+      seen += "unknown unit '";
+      seen += printable(n.unit_text);
+      seen += "'";
+    }
+    seen += ")";
+  }
+  if (!seen.empty()) {
+    throw missing("missing gyro columns 'gyro_x_dps', 'gyro_y_dps', 'gyro_z_dps'; the gyro columns " + seen +
+                  " are not in deg/s (_dps) or rad/s (_rad_s): convert them first (raw counts need the scale factor)");
   }
   throw missing("missing gyro columns 'gyro_x_dps', 'gyro_y_dps', 'gyro_z_dps'");
 }
@@ -180,6 +281,9 @@ GyroLog read_gyro_log(const std::string& path, const GyroLogReadOptions& options
                      "the log has " + std::to_string(log.t_s.size()) + " data rows; at least 2 are needed");
   }
   log.sample_interval_s = median_step_checked(path, log.t_s, log.line, options.max_gap_factor);
+  check_sample_rate_metadata(layout.comments, path, log.sample_interval_s, log.line[1]);
+  check_sample_interval_plausible(path, log.sample_interval_s, log.line[1]);
+  check_not_raw_counts(path, log.rate_sensor_rad_s, log.line, 1.0 / scale, "gyro", layout.columns[layout.gyro_columns[0]]);
   return log;
 }
 

@@ -8,6 +8,7 @@
 #include "imualign/core/errors.hpp"
 #include "imualign/core/units.hpp"
 #include "imualign/io/atomic_file.hpp"
+#include "imualign/io/column_units.hpp"
 #include "imualign/io/csv.hpp"
 #include "imualign/io/gyro_log.hpp"
 
@@ -146,10 +147,16 @@ ImuLog read_imu_csv(const std::string& path, const ImuLogReadOptions& options) {
   const std::size_t header_line = reader.line_number();
   std::size_t accel_col[3];
   double accel_scale = 1.0;
+  std::string accel_suffix;
   const char* axes[3] = {"x", "y", "z"};
   bool found_unit = false;
-  for (const auto& [suffix, scale] : {std::pair{std::string("_m_s2"), 1.0},
-                                      std::pair{std::string("_g"), options.standard_gravity_m_s2}}) {
+  // Accelerometer units from the one column-unit table (io/column_units.hpp); `_g` and `_mg`
+  // use the caller's standard gravity.
+  for (const ColumnUnit& u : column_units()) {
+    if (u.quantity != Quantity::kSpecificForce) continue;
+    std::string suffix(1, '_');
+    suffix.append(u.suffix);
+    const double scale = u.suffix == "m_s2" ? 1.0 : u.to_si / units::kStandardGravity_m_s2 * options.standard_gravity_m_s2;
     int found = 0;
     for (int i = 0; i < 3; ++i) {
       const std::ptrdiff_t c = find_column(layout.columns, std::string("accel_") + axes[i] + suffix);
@@ -160,6 +167,7 @@ ImuLog read_imu_csv(const std::string& path, const ImuLogReadOptions& options) {
     }
     if (found == 3) {
       accel_scale = scale;
+      accel_suffix = suffix;
       found_unit = true;
       break;
     }
@@ -172,11 +180,11 @@ ImuLog read_imu_csv(const std::string& path, const ImuLogReadOptions& options) {
   if (!found_unit) {
     throw InputError(path, header_line, 0,
                      std::string("header: missing accelerometer columns 'accel_x_m_s2', 'accel_y_m_s2', 'accel_z_m_s2' "
-                                 "(or _g); expected a header like '") +
+                                 "(or _g, _mg); expected a header like '") +
                          kImuHeaderExample + "'");
   }
-  const double range_g = log_metadata_value(layout.comments, "range_g");
-  const double range_m_s2 = log_metadata_value(layout.comments, "range_m_s2");
+  const double range_g = log_metadata_value(layout.comments, "range_g", path);
+  const double range_m_s2 = log_metadata_value(layout.comments, "range_m_s2", path);
   if (std::isfinite(range_g) && range_g > 0) log.accel_range_m_s2 = range_g * options.standard_gravity_m_s2;
   if (std::isfinite(range_m_s2) && range_m_s2 > 0) log.accel_range_m_s2 = range_m_s2;
   log.gyro_range_rad_s = layout.range_rad_s;
@@ -205,7 +213,53 @@ ImuLog read_imu_csv(const std::string& path, const ImuLogReadOptions& options) {
     log.line.push_back(ln);
   }
   finish_imu_time(log, options);
+  check_sample_interval_plausible(path, log.sample_interval_s, log.line[1]);
+  check_sample_rate_metadata(layout.comments, path, log.sample_interval_s, log.line[1]);
+  check_not_raw_counts(path, log.gyro_rad_s, log.line, 1.0 / gyro_scale, "gyro", layout.columns[layout.gyro_columns[0]]);
+  check_not_raw_counts(path, log.accel_m_s2, log.line, 1.0 / accel_scale, "accelerometer", layout.columns[accel_col[0]]);
+  check_accel_against_gravity(log, options, "accel_*" + accel_suffix, 1.0 / accel_scale);
   return log;
+}
+
+void check_accel_against_gravity(const ImuLog& log, const ImuLogReadOptions& options, const std::string& columns,
+                                 double si_to_file) {
+  const double g = options.gravity_check_m_s2;
+  if (!(g > 0) || log.accel_m_s2.empty()) return;
+  std::vector<double> norm(log.accel_m_s2.size());
+  for (std::size_t i = 0; i < norm.size(); ++i) norm[i] = log.accel_m_s2[i].norm();
+  const auto mid = norm.begin() + static_cast<std::ptrdiff_t>(norm.size() / 2);
+  std::nth_element(norm.begin(), mid, norm.end());
+  const double median = *mid;
+  if (std::fabs(median / g - 1.0) <= options.gravity_tolerance) return;
+  const double in_file = median * si_to_file;  // median |f| in the file's unit
+  std::ostringstream msg;
+  msg.precision(4);
+  msg << "columns " << columns << ": the median |f| is " << median << " m/s^2, " << median / g << " of gravity (" << g
+      << " m/s^2); an accelerometer at rest or moved by hand reads |f| within " << options.gravity_tolerance * 100
+      << " % of g";
+  struct Candidate {
+    const char* unit;
+    const char* suffix;
+    double to_m_s2;
+  };
+  const Candidate candidates[] = {{"m/s^2", "_m_s2", 1.0},
+                                  {"g", "_g", options.standard_gravity_m_s2},
+                                  {"mg", "_mg", options.standard_gravity_m_s2 * 1e-3}};
+  bool named = false;
+  for (const Candidate& c : candidates) {
+    if (std::fabs(in_file * c.to_m_s2 / g - 1.0) <= options.gravity_tolerance) {
+      msg << ": the values look like " << c.unit << " (name the columns accel_x" << c.suffix << ", accel_y" << c.suffix
+          << ", accel_z" << c.suffix << ")";
+      named = true;
+      break;
+    }
+  }
+  if (!named) {
+    msg << ": the values are neither m/s^2, g nor mg (raw counts? " << in_file
+        << " file units at rest would be the counts per g): convert them with the sensor's scale factor";
+  }
+  msg << "; if the local gravity differs, give it (--gravity-m-s2)";
+  throw InputError(log.path, log.line.empty() ? 0 : log.line.front(), 0, msg.str());
 }
 
 ImuLog read_imu_tk_pair(const std::string& accel_path, const std::string& gyro_path, const ImuLogReadOptions& options) {
@@ -233,6 +287,8 @@ ImuLog read_imu_tk_pair(const std::string& accel_path, const std::string& gyro_p
   log.gyro_rad_s = std::move(gyr.v);
   log.line = std::move(acc.line);
   finish_imu_time(log, options);
+  check_sample_interval_plausible(accel_path, log.sample_interval_s, log.line[1]);
+  check_accel_against_gravity(log, options, "x y z of " + accel_path + " (m/s^2)", 1.0);
   return log;
 }
 
@@ -268,13 +324,9 @@ ImucalSession read_imucal_annotated(const std::string& path) {
       return parse_finite(fields[k], path, ln, offsets[k] + 1, expected[c]);
     };
     s.part.emplace_back(fields[static_cast<std::size_t>(col[0])]);
-    const double sample = num(1);
-    if (!(std::fabs(sample) < 9e15) || sample != std::floor(sample)) {  // an integer a double holds exactly
-      const auto k = static_cast<std::size_t>(col[1]);
-      throw InputError(path, ln, offsets[k] + 1,
-                       "column 'samples': expected an integer sample index, found '" + std::string(fields[k]) + "'");
-    }
-    s.sample.push_back(static_cast<long long>(sample));
+    const auto ks = static_cast<std::size_t>(col[1]);
+    s.sample.push_back(parse_integer_field(fields[ks], path, ln, offsets[ks] + 1, "samples", 0,
+                                           std::numeric_limits<long long>::max()));
     s.accel_raw.emplace_back(num(2), num(3), num(4));
     s.gyro_raw.emplace_back(num(5), num(6), num(7));
     s.line.push_back(ln);

@@ -3,15 +3,105 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
+#include <vector>
 
 #include "imualign/core/errors.hpp"
 #include "imualign/io/atomic_file.hpp"
 
 namespace imualign::io {
 
+namespace {
+
+// Walks JSON text that nlohmann has already accepted and refuses a key that appears twice
+// in one object (nlohmann keeps one of them silently). Iterative, so deep nesting cannot
+// overflow the stack; keys are compared after decoding escapes ("a" equals "\u0061").
+void refuse_duplicate_keys(std::string_view text, const std::string& file) {
+  struct Frame {
+    bool object = false;
+    std::string component;  // how the parent names this value ("steps", "[2]")
+    std::map<std::string, std::pair<std::size_t, std::size_t>> keys;  // key -> line, column
+    std::size_t index = 0;  // arrays: index of the current element
+    std::string key;        // objects: the current key
+  };
+  std::vector<Frame> stack;
+  const auto path = [&](const std::string& last) {
+    std::string p;
+    for (std::size_t i = 1; i < stack.size(); ++i) p += stack[i].component;
+    p += p.empty() ? last : "." + last;
+    return p;
+  };
+  const auto child_name = [&]() -> std::string {
+    if (stack.empty()) return "";
+    const Frame& top = stack.back();
+    if (top.object) return stack.size() == 1 ? top.key : "." + top.key;
+    return "[" + std::to_string(top.index) + "]";
+  };
+  bool expect_key = false;
+  std::size_t line = 1, column = 1;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (c == '"') {
+      const std::size_t start = i, start_line = line, start_column = column;
+      bool escaped = false;
+      for (++i, ++column; i < text.size(); ++i, ++column) {
+        if (escaped) {
+          escaped = false;
+        } else if (text[i] == '\\') {
+          escaped = true;
+        } else if (text[i] == '"') {
+          break;
+        }
+      }
+      if (expect_key && !stack.empty() && stack.back().object) {
+        std::string_view raw = text.substr(start, i - start + 1);
+        std::string key = raw.find('\\') == std::string_view::npos ? std::string(raw.substr(1, raw.size() - 2))
+                                                                     : Json::parse(raw).get<std::string>();
+        Frame& top = stack.back();
+        const auto [it, inserted] = top.keys.emplace(key, std::make_pair(start_line, start_column));
+        if (!inserted) {
+          throw InputError(file, start_line, start_column,
+                           "duplicate key '" + path(key) + "' (first at line " + std::to_string(it->second.first) +
+                               ", column " + std::to_string(it->second.second) +
+                               "): a key may appear only once in an object");
+        }
+        top.key = std::move(key);
+        expect_key = false;
+      }
+      ++column;
+      continue;
+    }
+    if (c == '{' || c == '[') {
+      Frame f;
+      f.object = c == '{';
+      f.component = child_name();
+      stack.push_back(std::move(f));
+      expect_key = c == '{';
+    } else if (c == '}' || c == ']') {
+      if (!stack.empty()) stack.pop_back();
+      expect_key = false;
+    } else if (c == ',') {
+      if (!stack.empty()) {
+        if (stack.back().object) expect_key = true;
+        else ++stack.back().index;
+      }
+    }
+    if (c == '\n') {
+      ++line;
+      column = 1;
+    } else {
+      ++column;
+    }
+  }
+}
+
+}  // namespace
+
 Json parse_json(std::string_view text, const std::string& file) {
   try {
-    return Json::parse(text.begin(), text.end());
+    Json j = Json::parse(text.begin(), text.end());
+    refuse_duplicate_keys(text, file);
+    return j;
   } catch (const nlohmann::json::parse_error& e) {
     // Turn the byte offset into line and column.
     std::size_t line = 1, column = 1;
@@ -63,6 +153,42 @@ double JsonFields::number(const std::string& key) const {
   const double d = v.get<double>();
   if (!std::isfinite(d)) fail(key, "expected a finite number");
   return d;
+}
+
+long long JsonFields::integer(const std::string& key, long long lo, long long hi) const {
+  const Json& v = child(key);
+  const std::string range = " from " + std::to_string(lo) + " to " + std::to_string(hi);
+  if (!v.is_number()) fail(key, "expected an integer" + range + ", found " + v.dump());
+  if (v.is_number_float()) fail(key, "expected an integer" + range + " (no fraction or exponent), found " + v.dump());
+  if (v.is_number_unsigned()) {
+    const auto u = v.get<unsigned long long>();
+    if (hi < 0 || u > static_cast<unsigned long long>(hi)) fail(key, "expected an integer" + range + ", found " + v.dump());
+    return static_cast<long long>(u);
+  }
+  const auto i = v.get<long long>();
+  if (i < lo || i > hi) fail(key, "expected an integer" + range + ", found " + v.dump());
+  return i;
+}
+
+long long JsonFields::integer_or(const std::string& key, long long fallback, long long lo, long long hi) const {
+  return has(key) ? integer(key, lo, hi) : fallback;
+}
+
+std::vector<std::string> JsonFields::unknown_keys(const std::vector<std::string>& known) const {
+  std::vector<std::string> out;
+  for (auto it = object_.begin(); it != object_.end(); ++it) {
+    if (std::find(known.begin(), known.end(), it.key()) == known.end()) out.push_back(path(it.key()));
+  }
+  return out;
+}
+
+void JsonFields::only_keys(const std::vector<std::string>& known) const {
+  for (auto it = object_.begin(); it != object_.end(); ++it) {
+    if (std::find(known.begin(), known.end(), it.key()) != known.end()) continue;
+    std::string list;
+    for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
+    fail(it.key(), "unknown key; " + (where_.empty() ? std::string("the top level") : where_) + " takes " + list);
+  }
 }
 
 double JsonFields::number_or(const std::string& key, double fallback) const { return has(key) ? number(key) : fallback; }
@@ -175,11 +301,17 @@ int check_format(const Json& j, const std::string& file, const std::string& form
   if (got != format) {
     f.fail("format", "expected \"" + format + "\", found " + (got.empty() ? std::string("nothing") : "\"" + got + "\""));
   }
-  const double v = f.number("version");
-  if (v != std::floor(v) || v < 1 || v > max_version) {
+  const Json& v = f.child("version");
+  if (!v.is_number_integer()) {
+    f.fail("version", "expected an integer (this build reads versions 1 to " + std::to_string(max_version) + " of " + format +
+                          "), found " + v.dump());
+  }
+  const bool in_range = v.is_number_unsigned() ? v.get<unsigned long long>() <= static_cast<unsigned long long>(max_version)
+                                               : v.get<long long>() <= max_version;
+  if (!in_range || v.get<long long>() < 1) {
     f.fail("version", "this build reads versions 1 to " + std::to_string(max_version) + " of " + format);
   }
-  return static_cast<int>(v);
+  return static_cast<int>(v.get<long long>());
 }
 
 }  // namespace imualign::io

@@ -42,4 +42,13 @@ TriadModel read_model(const Json& j, const std::string& file) {
   return m;
 }
 
+TriadModel read_model_file(const std::string& path) {
+  const Json j = read_json_file(path);
+  const JsonFields f(j, path, "");
+  const std::string format = f.string_or("format", "");
+  if (format == "imualign-calibration") check_format(j, path, format, kModelCalibrationMaxVersion);
+  else check_format(j, path, "imualign-truth", 1);
+  return read_model(j, path);
+}
+
 }  // namespace imualign::io

@@ -13,12 +13,17 @@ namespace imualign::io {
 sim::RateTableSchedule schedule_from_json(const Json& j, const std::string& file) {
   check_format(j, file, "imualign-schedule", 1);
   const JsonFields top(j, file, "");
+  // Unknown keys are refused (docs/formats.md): a misspelt "settle" must not leave the
+  // default settle_s in place. "description" is free text for the user.
+  top.only_keys({"format", "version", "description", "accel_dps2", "settle_s", "rest_s", "site", "steps"});
+  if (top.has("description")) (void)top.string("description");
   sim::RateTableSchedule s;
   s.accel_rad_s2 = units::dps_to_rad_s(top.number_or("accel_dps2", units::rad_s_to_dps(s.accel_rad_s2)));
   s.settle_s = top.number_or("settle_s", s.settle_s);
   s.rest_s = top.number_or("rest_s", s.rest_s);
   if (top.has("site")) {
     const JsonFields site(top.child("site"), file, "site");
+    site.only_keys({"latitude_deg", "R_enu_global_initial"});
     s.earth.enabled = true;
     s.earth.latitude_rad = units::deg_to_rad(site.number("latitude_deg"));
     if (site.has("R_enu_global_initial")) {
@@ -33,6 +38,7 @@ sim::RateTableSchedule schedule_from_json(const Json& j, const std::string& file
   if (!steps.is_array() || steps.empty()) top.fail("steps", "expected a non-empty array of steps");
   for (std::size_t i = 0; i < steps.size(); ++i) {
     const JsonFields st(steps[i], file, "steps[" + std::to_string(i) + "]");
+    st.only_keys({"axis", "rate_dps", "dwell_s", "label"});
     sim::ScheduleStep step;
     const Json& axis = st.child("axis");
     if (axis.is_string()) {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <string_view>
 
@@ -135,8 +136,13 @@ SegmentTable read_segment_table(const std::string& path, const ImuLog& log, cons
     s.label = std::string(row.field[kLabel]);
     s.t_begin_s = row.number(kBegin);
     s.t_end_s = row.number(kEnd);
-    if (row.present(kIndex)) (void)row.number(kIndex);
-    if (row.present(kSamples)) (void)row.number(kSamples);
+    // Integer columns (informative; the sample count is recomputed from the log).
+    for (int c : {kIndex, kSamples}) {
+      if (row.present(c)) {
+        (void)parse_integer_field(row.field[static_cast<std::size_t>(c)], path, ln, row.col[static_cast<std::size_t>(c)],
+                                  kNames[static_cast<std::size_t>(c)], 0, std::numeric_limits<long long>::max());
+      }
+    }
     std::ostringstream msg;
     msg.precision(12);
     if (s.t_end_s < s.t_begin_s) {

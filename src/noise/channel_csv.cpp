@@ -12,35 +12,17 @@
 
 #include "imualign/core/errors.hpp"
 #include "imualign/core/units.hpp"
+#include "imualign/io/column_units.hpp"
 #include "imualign/io/csv.hpp"
+#include "imualign/io/gyro_log.hpp"
 
 namespace imualign::noise {
 
 namespace {
 
-struct KnownUnit {
-  std::string_view suffix;
-  SensorKind sensor;
-  DataType type;
-  double to_si;
-};
-
-// Longest suffixes first so that "_m_s2" wins over "_s2"-like shorter matches.
-constexpr std::array<KnownUnit, 10> kUnits = {{
-    {"rad_s", SensorKind::kGyro, DataType::kRate, 1.0},
-    {"deg_s", SensorKind::kGyro, DataType::kRate, units::kRadPerDeg},
-    {"deg_h", SensorKind::kGyro, DataType::kRate, units::kRadPerDeg / units::kSecondsPerHour},
-    {"dps", SensorKind::kGyro, DataType::kRate, units::kRadPerDeg},
-    {"m_s2", SensorKind::kAccel, DataType::kRate, 1.0},
-    {"mg", SensorKind::kAccel, DataType::kRate, units::kStandardGravity_m_s2 * 1e-3},
-    {"g", SensorKind::kAccel, DataType::kRate, units::kStandardGravity_m_s2},
-    {"m_s", SensorKind::kAccel, DataType::kAngle, 1.0},
-    {"rad", SensorKind::kGyro, DataType::kAngle, 1.0},
-    {"deg", SensorKind::kGyro, DataType::kAngle, units::kRadPerDeg},
-}};
-
 const char* const kKnown =
-    "rate units _rad_s, _dps, _deg_s, _deg_h, _m_s2, _g, _mg or angle units _rad, _deg, _m_s (e.g. gyro_x_dps)";
+    "a gyro or accelerometer name (gyro_*, accel_*, angle_*, vel_*) ending in a rate unit _rad_s, _dps, _deg_s, _deg_h, "
+    "_m_s2, _g, _mg or an angle unit _rad, _deg, _m_s (e.g. gyro_x_dps); units from the table in io/column_units.hpp";
 
 // Reserves room for `rows` values and asks for transparent huge pages on it (first touch
 // of 4 KiB pages is slow on virtual machines; see allocate_doubles).
@@ -58,13 +40,32 @@ void reserve_column(std::vector<double>& v, std::size_t rows) {
 }  // namespace
 
 ChannelUnit parse_channel_unit(std::string_view column) {
-  for (const auto& u : kUnits) {
-    if (column.size() > u.suffix.size() + 1 && column.substr(column.size() - u.suffix.size()) == u.suffix &&
-        column[column.size() - u.suffix.size() - 1] == '_') {
-      return {u.sensor, u.type, u.to_si, u.suffix, std::string(column.substr(0, column.size() - u.suffix.size() - 1))};
-    }
+  const io::ColumnName c = io::classify_column(column);
+  const auto refuse = [&](const std::string& why) {
+    throw std::invalid_argument("column '" + std::string(column) + "': " + why + "; expected " + kKnown);
+  };
+  if (c.unit == nullptr) refuse("no known unit at the end of its name");
+  ChannelUnit u;
+  u.to_si = c.unit->to_si;
+  u.suffix = c.unit->suffix;
+  u.base = c.base;
+  switch (c.unit->quantity) {
+    case io::Quantity::kAngularRate: u.sensor = SensorKind::kGyro; u.type = DataType::kRate; break;
+    case io::Quantity::kSpecificForce: u.sensor = SensorKind::kAccel; u.type = DataType::kRate; break;
+    case io::Quantity::kAngle: u.sensor = SensorKind::kGyro; u.type = DataType::kAngle; break;
+    case io::Quantity::kVelocity: u.sensor = SensorKind::kAccel; u.type = DataType::kAngle; break;
+    default:
+      refuse("a column of " + std::string(io::quantity_name(c.unit->quantity)) + " (" + std::string(c.unit->text) +
+             "), not inertial data");
   }
-  throw std::invalid_argument("column '" + std::string(column) + "': no known unit at the end of its name; expected " + kKnown);
+  if (!c.consistent) {
+    refuse("its name and its unit disagree (a " + c.base + " column in " + std::string(c.unit->text) + ")");
+  }
+  if (c.sensor == io::ColumnSensor::kOther) {
+    refuse("'" + c.base + "' is not a gyro or accelerometer channel (a unit suffix alone does not make one: mag_x_g is "
+           "in gauss, not g)");
+  }
+  return u;
 }
 
 ChannelCsv read_channel_csv(const std::string& path, const ChannelCsvOptions& o) {
@@ -78,7 +79,9 @@ ChannelCsv read_channel_csv(const std::string& path, const ChannelCsvOptions& o)
   // Header: the first line that is not empty and not a '#' comment.
   std::size_t header_line = 0;
   std::vector<std::string> header;
+  std::vector<std::string> comments;
   while (reader.next(line)) {
+    if (!line.empty() && line[0] == '#') comments.emplace_back(line);
     if (line.empty() || line[0] == '#') continue;
     header_line = reader.line_number();
     io::split_fields(line, fields, offsets);
@@ -86,6 +89,28 @@ ChannelCsv read_channel_csv(const std::string& path, const ChannelCsvOptions& o)
     break;
   }
   if (header.empty()) throw InputError(path, 0, 0, "no header line; expected e.g. t_s,gyro_x_dps,gyro_y_dps,gyro_z_dps");
+  // One meaning per column (io/column_units.hpp): no repeated name, one time column, one
+  // unit per channel; a time column other than t_s is refused rather than ignored.
+  io::check_log_header(header, offsets, path, header_line);
+  for (std::size_t i = 0; i < header.size(); ++i) {
+    const io::ColumnName c = io::classify_column(header[i]);
+    if (c.sensor == io::ColumnSensor::kTime && header[i] != "t_s") {
+      throw InputError(path, header_line, offsets[i] + 1,
+                       "column '" + header[i] + "': time is read only from a column named t_s, in seconds; rename it "
+                       "(converting milliseconds or other units first), or remove it and give --sample-rate-hz");
+    }
+  }
+  const double stated_rate_hz = io::log_metadata_value(comments, "sample_rate_hz", path);
+  if (!std::isnan(stated_rate_hz) && !(stated_rate_hz > 0)) {
+    throw InputError(path, 0, 0, "header comment: sample_rate_hz must be positive");
+  }
+  if (!std::isnan(stated_rate_hz) && o.sample_rate_hz > 0 &&
+      std::fabs(o.sample_rate_hz / stated_rate_hz - 1) > io::kSampleRateTolerance) {
+    std::ostringstream msg;
+    msg << "--sample-rate-hz " << o.sample_rate_hz << " disagrees with the header of " << path << " (sample_rate_hz="
+        << stated_rate_hz << ")";
+    throw std::invalid_argument(msg.str());
+  }
   long long t_col = -1;
   std::vector<std::size_t> cols;
   for (std::size_t i = 0; i < header.size(); ++i) {
@@ -97,7 +122,7 @@ ChannelCsv read_channel_csv(const std::string& path, const ChannelCsvOptions& o)
       try {
         if (parse_channel_unit(header[i]).type == o.type) cols.push_back(i);
       } catch (const std::invalid_argument&) {
-        // columns without a unit are not data channels; they are skipped
+        // columns that are not inertial channels (no unit, or temp_c, mag_x_g) are skipped
       }
     }
     if (cols.empty()) {
@@ -133,7 +158,8 @@ ChannelCsv read_channel_csv(const std::string& path, const ChannelCsvOptions& o)
                            " or select columns with " + (rate ? "rate units (_dps, _rad_s, _m_s2, _g ...)" : "angle units (_deg, _rad, _m_s)"));
     }
   }
-  if (t_col < 0 && !(o.sample_rate_hz > 0)) {
+  const double given_rate_hz = o.sample_rate_hz > 0 ? o.sample_rate_hz : (std::isnan(stated_rate_hz) ? 0.0 : stated_rate_hz);
+  if (t_col < 0 && !(given_rate_hz > 0)) {
     throw std::invalid_argument(path + " has no t_s column; give the sample rate with --sample-rate-hz");
   }
   out.has_time = t_col >= 0;
@@ -206,6 +232,15 @@ ChannelCsv read_channel_csv(const std::string& path, const ChannelCsvOptions& o)
     if (step_max > mean_step * (1 + o.time_tolerance)) report(step_max, line_max);
     if (step_min < mean_step * (1 - o.time_tolerance)) report(step_min, line_min);
     out.sample_rate_hz = 1.0 / mean_step;
+    if (!std::isnan(stated_rate_hz) && std::fabs(stated_rate_hz / out.sample_rate_hz - 1) > io::kSampleRateTolerance) {
+      std::ostringstream msg;
+      msg.precision(6);
+      msg << "column 't_s': the time stamps give " << out.sample_rate_hz << " Hz but the header states sample_rate_hz="
+          << stated_rate_hz;
+      const double ratio = out.sample_rate_hz / stated_rate_hz;
+      if (std::fabs(ratio * 1000.0 - 1.0) < 0.05) msg << "; are the time stamps in milliseconds? t_s is in seconds";
+      throw InputError(path, header_line + 1, static_cast<std::size_t>(t_col) + 1, msg.str());
+    }
     if (o.sample_rate_hz > 0 && std::fabs(o.sample_rate_hz / out.sample_rate_hz - 1) > o.time_tolerance) {
       std::ostringstream msg;
       msg << "--sample-rate-hz " << o.sample_rate_hz << " disagrees with the time stamps of " << path << " ("
@@ -213,7 +248,7 @@ ChannelCsv read_channel_csv(const std::string& path, const ChannelCsvOptions& o)
       throw std::invalid_argument(msg.str());
     }
   } else {
-    out.sample_rate_hz = o.sample_rate_hz;
+    out.sample_rate_hz = given_rate_hz;
   }
   if (o.progress) o.progress(1.0);
   return out;

@@ -44,7 +44,7 @@ io::Json session_calibration(const test::TempDir& dir, const TriadModel& truth, 
   const test::TurnLog sim = test::turn_log(test::there_and_back(xyz), truth, 0.003, 0.02, 17);
   const std::string log = dir.file("turns.csv"), table = dir.file("turns_segments.csv");
   io::write_imu_csv(log, sim.log);
-  io::Json t;
+  io::Json t = {{"format", "imualign-truth"}, {"version", 1}};  // --truth checks the format
   io::write_model(t, truth);
   const std::string truth_path = dir.write("truth.json", io::dump(t));
   EXPECT_EQ(run("segment --log " + log + " --out " + table, dir.file("segment.txt")), 0) << test::read_text(dir.file("segment.txt"));

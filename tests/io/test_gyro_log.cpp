@@ -32,7 +32,7 @@ TEST(GyroLog, ReadsUnitsCommentsExtraColumnsAndCrlf) {
                                   "\xEF\xBB\xBF# imualign-log v1 range_dps=450\r\n"
                                   "temp_c,t_s,gyro_z_dps,gyro_y_dps,gyro_x_dps\r\n"
                                   "20.5,0.00,3,2,1\r\n"
-                                  "20.5,0.01,+6,5,4e0\r\n"
+                                  "20.5,0.01,6,5,4e0\r\n"  // a leading + is refused (io/number.hpp)
                                   "20.6,0.02,9,8,7\r\n");
   const auto log = io::read_gyro_log(p);
   ASSERT_EQ(log.t_s.size(), 3u);

@@ -43,10 +43,15 @@ class LineReader {
 // Splits on ',' into views; offsets[i] is the 0-based character offset of field i.
 void split_fields(std::string_view line, std::vector<std::string_view>& fields, std::vector<std::size_t>& offsets);
 
-// Strict parse of one finite number: the whole field must be a number (no spaces, no
-// decimal commas, no NaN/Inf). Throws InputError naming file, line, column and column name.
+// Strict parse of one finite number with the shared number reader (io/number.hpp: no
+// '+', spaces, hex, nan/inf, decimal comma, overflow). Throws InputError naming file, line,
+// column and column name.
 double parse_finite(std::string_view field, const std::string& file, std::size_t line, std::size_t column,
                     std::string_view column_name);
+
+// Strict integer field in [lo, hi] (e.g. a sample index); InputError as above.
+long long parse_integer_field(std::string_view field, const std::string& file, std::size_t line, std::size_t column,
+                              std::string_view column_name, long long lo, long long hi);
 
 // Writes v with exactly `decimals` digits after the point (round half away from zero);
 // falls back to shortest round-trip form for magnitudes beyond 1e15 / 10^decimals.

@@ -34,7 +34,29 @@ struct GyroLogLayout {
 
 // Value of "key=value" in the '#' comment lines before the header (e.g. range_dps=450);
 // NaN when absent. Shared by the IMU log reader (imu_log.hpp).
-double log_metadata_value(const std::vector<std::string>& comments, std::string_view key);
+// The value goes through the shared number reader (io/number.hpp); a malformed value or a
+// key given twice is an InputError naming `file`.
+double log_metadata_value(const std::vector<std::string>& comments, std::string_view key, const std::string& file = {});
+
+// Largest relative difference between the sample rate stated in a header comment
+// (sample_rate_hz=) and the one the time stamps give.
+inline constexpr double kSampleRateTolerance = 0.02;
+// Longest median time step of an inertial log: a slower log is almost surely time in
+// milliseconds under t_s (issue 12, item 4).
+inline constexpr double kMaxPlausibleSampleInterval_s = 1.0;
+
+// Refuses a header comment sample_rate_hz= that disagrees with the median step by more
+// than kSampleRateTolerance (the message names milliseconds when the ratio is 1000).
+void check_sample_rate_metadata(const std::vector<std::string>& comments, const std::string& file, double sample_interval_s,
+                                std::size_t line);
+// Refuses a median step longer than kMaxPlausibleSampleInterval_s.
+void check_sample_interval_plausible(const std::string& file, double sample_interval_s, std::size_t line);
+// Refuses a triad whose every value, in file units (SI / si_to_file), is a whole number
+// with at least one of magnitude >= 2, over at least 50 samples: raw sensor counts under a
+// physical unit's name. `what` is "gyro" or "accelerometer", `column` the first column.
+void check_not_raw_counts(const std::string& file, const std::vector<Eigen::Vector3d>& values_si,
+                          const std::vector<std::size_t>& line, double si_to_file, const std::string& what,
+                          const std::string& column);
 
 // Median time step of a log (at least 2 samples); throws InputError at the first step
 // longer than max_gap_factor medians (0: no check). Shared by the IMU log reader.

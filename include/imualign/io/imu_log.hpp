@@ -50,6 +50,11 @@ struct ImuLogReadOptions {
   double time_tolerance_s = std::numeric_limits<double>::quiet_NaN();
   // A step longer than max_gap_factor times the median step is a gap (error). 0 disables.
   double max_gap_factor = 1.5;
+  // Units check: the median |f| of the log must lie within gravity_tolerance (relative)
+  // of gravity_check_m_s2, or the log is refused with the unit its values look like
+  // (g, mg, m/s^2, counts). 0 disables the check.
+  double gravity_check_m_s2 = 9.80665;
+  double gravity_tolerance = 0.2;
 };
 
 // imualign IMU CSV (header above). Throws InputError with file, line and column.
@@ -58,6 +63,11 @@ ImuLog read_imu_csv(const std::string& path, const ImuLogReadOptions& options = 
 // imu_tk's two ASCII matrix files (time, x, y, z per line; acc m/s^2, gyro rad/s).
 ImuLog read_imu_tk_pair(const std::string& accel_path, const std::string& gyro_path,
                         const ImuLogReadOptions& options = {});
+
+// The units check above; `columns` names the columns for the message and si_to_file
+// turns m/s^2 back into the file's unit.
+void check_accel_against_gravity(const ImuLog& log, const ImuLogReadOptions& options, const std::string& columns,
+                                 double si_to_file);
 
 // Checks (or rebuilds, per options) the time column of a log already filled in.
 void finish_imu_time(ImuLog& log, const ImuLogReadOptions& options);

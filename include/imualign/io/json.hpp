@@ -6,12 +6,15 @@
 #include <nlohmann/json.hpp>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace imualign::io {
 
 using Json = nlohmann::ordered_json;
 
-// Parses text; errors give file:line:column and what the parser expected.
+// Parses text; errors give file:line:column and what the parser expected. This is the
+// one JSON entry of the project (every reader comes through it): a key that appears twice
+// in one object is refused with its line, column and path ("steps[2].rate_dps").
 Json parse_json(std::string_view text, const std::string& file);
 Json read_json_file(const std::string& path);
 
@@ -26,6 +29,15 @@ class JsonFields {
   std::string string_or(const std::string& key, const std::string& fallback) const;
   Eigen::Vector3d vector3(const std::string& key) const;
   Eigen::Matrix3d matrix3(const std::string& key) const;
+  // A JSON integer (no fraction, no exponent: 3, not 3.0 or 3e0) in [lo, hi].
+  long long integer(const std::string& key, long long lo, long long hi) const;
+  long long integer_or(const std::string& key, long long fallback, long long lo, long long hi) const;
+  // Refuses (InputError naming the key's path and the accepted keys) any key of this
+  // object that is not in `known`: a misspelt key must not silently leave a default.
+  void only_keys(const std::vector<std::string>& known) const;
+  // The keys of this object that are not in `known`, as paths ("site.altitude_m"): for the
+  // formats that allow extensions, where the caller warns instead of refusing.
+  std::vector<std::string> unknown_keys(const std::vector<std::string>& known) const;
   const Json& child(const std::string& key) const;
   std::string path(const std::string& key) const;  // "where.key"
   const std::string& file() const { return file_; }
@@ -44,7 +56,7 @@ Json to_json(const Eigen::Vector3d& v);
 std::string dump(const Json& j);
 
 // Checks the "format" and "version" fields: format must equal `format`, version must be in
-// [1, max_version]; returns the version.
+// [1, max_version] and a JSON integer; returns the version.
 int check_format(const Json& j, const std::string& file, const std::string& format, int max_version);
 
 }  // namespace imualign::io

@@ -21,5 +21,10 @@ Json residual_check_to_json(const ResidualCheck& c);
 void write_model(Json& out, const TriadModel& model);
 // Reads M and bias_dps from an object (the top level of a truth or calibration file).
 TriadModel read_model(const Json& j, const std::string& file);
+// Reads M and bias_dps from a file that must be a truth file (format "imualign-truth",
+// version 1) or a calibration file ("imualign-calibration", versions 1 to
+// kModelCalibrationMaxVersion); anything else is refused by its format key.
+inline constexpr int kModelCalibrationMaxVersion = 3;
+TriadModel read_model_file(const std::string& path);
 
 }  // namespace imualign::io
