@@ -32,9 +32,11 @@ void use_strict_numbers(CLI::App& root) {
       "", "strict integer");
   for (CLI::App* sub : root.get_subcommands({})) {
     for (CLI::Option* opt : sub->get_options()) {
+      // The type name carries the checks already added ("FLOAT:POSITIVE"): match its first word.
       const std::string type = opt->get_type_name();
-      if (type == "FLOAT") opt->check(strict_float);
-      if (type == "INT" || type == "UINT") opt->check(strict_integer);
+      const std::string word = type.substr(0, type.find_first_of(": "));
+      if (word == "FLOAT") opt->check(strict_float);
+      if (word == "INT" || word == "UINT") opt->check(strict_integer);
     }
   }
 }

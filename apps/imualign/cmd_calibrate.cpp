@@ -62,6 +62,8 @@ void print_summary(const CalibrateFlags& f, const io::GyroLog& log, const calib:
 }
 
 int run_calibrate(const CalibrateFlags& f) {
+  // Every input is read before any output is written: a bad truth file leaves no calibration.
+  if (!f.truth.empty()) (void)io::read_model_file(f.truth);
   if (f.method == "angle" || f.method == "rigid") {
     if (f.segments_table.empty()) {
       throw std::invalid_argument("--method " + f.method + " needs --segments-table (the table of 'imualign segment' with "

@@ -255,8 +255,8 @@ void check_accel_against_gravity(const ImuLog& log, const ImuLogReadOptions& opt
     }
   }
   if (!named) {
-    msg << ": the values are neither m/s^2, g nor mg (raw counts? " << in_file
-        << " file units at rest would be the counts per g): convert them with the sensor's scale factor";
+    msg << ": the values are neither m/s^2, g nor mg (raw counts, " << in_file
+        << " per g?): convert them with the sensor's scale factor";
   }
   msg << "; if the local gravity differs, give it (--gravity-m-s2)";
   throw InputError(log.path, log.line.empty() ? 0 : log.line.front(), 0, msg.str());

@@ -46,8 +46,14 @@ TriadModel read_model_file(const std::string& path) {
   const Json j = read_json_file(path);
   const JsonFields f(j, path, "");
   const std::string format = f.string_or("format", "");
-  if (format == "imualign-calibration") check_format(j, path, format, kModelCalibrationMaxVersion);
-  else check_format(j, path, "imualign-truth", 1);
+  if (format == "imualign-calibration") {
+    check_format(j, path, format, kModelCalibrationMaxVersion);
+  } else if (format == "imualign-truth") {
+    check_format(j, path, format, 1);
+  } else {
+    f.fail("format", "expected \"imualign-truth\" (simulate --truth) or \"imualign-calibration\" (calibrate --out), found " +
+                         (format.empty() ? std::string("nothing") : "\"" + format + "\""));
+  }
   return read_model(j, path);
 }
 
