@@ -52,6 +52,36 @@ double log_metadata_value(const std::vector<std::string>& comments, std::string_
   return found;
 }
 
+void check_text_format(const std::vector<std::string>& comments, const std::string& file,
+                       const std::vector<std::pair<std::string, int>>& accepted) {
+  for (const std::string& c : comments) {
+    std::size_t p = c.find_first_not_of("# \t");
+    if (p == std::string::npos || c.compare(p, 9, "imualign-") != 0) continue;
+    const std::size_t end = c.find_first_of(" \t", p);
+    const std::string name = c.substr(p, end == std::string::npos ? std::string::npos : end - p);
+    std::string list;
+    for (const auto& a : accepted) list += (list.empty() ? "" : " or ") + a.first;
+    const auto it = std::find_if(accepted.begin(), accepted.end(), [&](const auto& a) { return a.first == name; });
+    if (it == accepted.end()) {
+      throw InputError(file, 0, 0,
+                       "header comment: this is an '" + printable(name.substr(0, 40)) + "' file; expected " + list);
+    }
+    // The version token "v<N>" right after the name.
+    const std::size_t v = c.find_first_not_of(" \t", end == std::string::npos ? c.size() : end);
+    if (v == std::string::npos || c[v] != 'v') {
+      throw InputError(file, 0, 0, "header comment: '" + name + "' without its version (e.g. '" + name + " v1')");
+    }
+    const std::size_t v_end = c.find_first_of(" \t", v);
+    const std::string_view digits = std::string_view(c).substr(v + 1, v_end == std::string::npos ? std::string::npos : v_end - v - 1);
+    long long version = 0;
+    if (read_integer(digits, 1, it->second, version) != NumberStatus::kOk) {
+      throw InputError(file, 0, 0,
+                       "header comment: '" + name + " v" + printable(digits.substr(0, 20)) + "': this build reads versions 1 to " +
+                           std::to_string(it->second) + " of " + name);
+    }
+  }
+}
+
 void check_sample_rate_metadata(const std::vector<std::string>& comments, const std::string& file, double sample_interval_s,
                                 std::size_t line) {
   const double stated = log_metadata_value(comments, "sample_rate_hz", file);
@@ -164,6 +194,7 @@ GyroLogLayout parse_gyro_header(std::string_view header, std::vector<std::string
         << "' (rates in _dps or _rad_s), found '" << printable(header.substr(0, 120)) << "'" << after;
     return InputError(file, line, 0, msg.str());
   };
+  check_text_format(layout.comments, file, {{"imualign-log", 1}, {"imualign-imu", 1}});
   const std::ptrdiff_t t = find("t_s");
   if (t < 0) {
     // Name the time column that is there, if any (t_ms, time_s ...).

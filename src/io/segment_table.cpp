@@ -91,6 +91,9 @@ SegmentTable read_segment_table(const std::string& path, const ImuLog& log, cons
   std::size_t previous_line = 0;
   while (reader.next(text)) {
     const std::size_t ln = reader.line_number();
+    if (!text.empty() && text.front() == '#' && !have_header) {
+      check_text_format({std::string(text)}, path, {{"imualign-segments", 1}});
+    }
     if (text.empty() || text.front() == '#') continue;
     split_fields(text, fields, offsets);
     if (!have_header) {

@@ -100,3 +100,8 @@ imualign_cli_test(NAME catalogue.readers_simulate_limit_raised
 imualign_cli_test(NAME catalogue.readers_gravity_allowed EXIT 1
   ARGS field-calibrate --log ${cat_dir}/imu_tiny.csv --gravity-m-s2 3.71 --allow-unusual-gravity --out catalogue_readers_gravity_allowed.out
   STDERR_HAS "the median |f| is 9.8 m/s^2, 2.642 of gravity (3.71 m/s^2)" MUST_NOT_EXIST catalogue_readers_gravity_allowed.out)
+
+# --- The format line of text files ("# imualign-log v1", "# imualign-segments v1").
+bad_input(readers_log_wrong_format 1 calibrate --log readers_log_wrong_format.csv ": header comment: this is an 'imualign-segments' file; expected imualign-log or imualign-imu")
+bad_input(readers_log_future_version 1 apply --in readers_log_future_version.csv ": header comment: 'imualign-log v2': this build reads versions 1 to 1 of imualign-log")
+bad_input(readers_seg_future_version 1 calibrate --segments-table readers_seg_future_version.csv ": header comment: 'imualign-segments v2': this build reads versions 1 to 1 of imualign-segments" --method angle)

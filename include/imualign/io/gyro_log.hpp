@@ -15,6 +15,7 @@
 #include <limits>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 namespace imualign::io {
@@ -49,6 +50,11 @@ inline constexpr double kMaxPlausibleSampleInterval_s = 1.0;
 // than kSampleRateTolerance (the message names milliseconds when the ratio is 1000).
 void check_sample_rate_metadata(const std::vector<std::string>& comments, const std::string& file, double sample_interval_s,
                                 std::size_t line);
+// A comment line whose first word is "imualign-<name>" states the file's format and
+// version ("# imualign-log v1"): refused unless <name> is one of `accepted` with a
+// version from 1 to its maximum. Files without such a line are not refused.
+void check_text_format(const std::vector<std::string>& comments, const std::string& file,
+                       const std::vector<std::pair<std::string, int>>& accepted);
 // Refuses a median step longer than kMaxPlausibleSampleInterval_s.
 void check_sample_interval_plausible(const std::string& file, double sample_interval_s, std::size_t line);
 // Refuses a triad whose every value, in file units (SI / si_to_file), is a whole number
