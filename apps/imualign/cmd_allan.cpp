@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "cli_util.hpp"
+#include "imualign/io/number.hpp"
 #include "command.hpp"
 #include "imualign/core/units.hpp"
 #include "imualign/io/atomic_file.hpp"
@@ -112,13 +113,11 @@ int run_allan(const AllanFlags& f) {
   ao.totdev_bias_correction = f.totdev_bias;
   ao.threads = f.threads;
   if (f.alpha != "auto") {
-    try {
-      std::size_t used = 0;
-      ao.alpha = std::stoi(f.alpha, &used);
-      if (used != f.alpha.size()) throw std::invalid_argument("trailing");
-    } catch (const std::exception&) {
+    long long alpha = 0;  // the shared strict integer reader (io/number.hpp)
+    if (io::read_integer(f.alpha, -4, 2, alpha) != io::NumberStatus::kOk) {
       throw std::invalid_argument("--alpha: expected auto or an integer noise type from -4 to 2, found '" + f.alpha + "'");
     }
+    ao.alpha = static_cast<int>(alpha);
   }
   const bool tdev = est == noise::Estimator::kTdev;
 

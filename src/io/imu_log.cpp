@@ -288,6 +288,8 @@ ImuLog read_imu_tk_pair(const std::string& accel_path, const std::string& gyro_p
   log.line = std::move(acc.line);
   finish_imu_time(log, options);
   check_sample_interval_plausible(accel_path, log.sample_interval_s, log.line[1]);
+  check_not_raw_counts(accel_path, log.accel_m_s2, log.line, 1.0, "accelerometer", "x");
+  check_not_raw_counts(gyro_path, log.gyro_rad_s, log.line, 1.0, "gyro", "x");
   check_accel_against_gravity(log, options, "x y z of " + accel_path + " (m/s^2)", 1.0);
   return log;
 }

@@ -7,16 +7,15 @@
 #include <stdexcept>
 #include <string>
 
+#include "imualign/io/number.hpp"
+
 namespace imualign::noise {
 
 namespace {
 
 const char* const kForms = "expected octave, decade, all, N/decade (e.g. 10/decade) or a list of taus in s (e.g. 0.1,1,10)";
 
-bool parse_number(std::string_view s, double& v) {
-  const auto res = std::from_chars(s.data(), s.data() + s.size(), v);
-  return res.ec == std::errc() && res.ptr == s.data() + s.size() && std::isfinite(v);
-}
+bool parse_number(std::string_view s, double& v) { return io::read_number(s, v) == io::NumberStatus::kOk; }  // the shared reader
 
 long long stop_ratio(Estimator e) {
   switch (e) {
