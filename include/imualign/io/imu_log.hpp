@@ -5,8 +5,11 @@
 //   # imualign-imu v1 range_g=16 range_dps=2000              (optional '#' lines)
 //   t_s,accel_x_m_s2,accel_y_m_s2,accel_z_m_s2,gyro_x_dps,gyro_y_dps,gyro_z_dps
 //
-// Accelerations are `accel_{x,y,z}_m_s2` or `accel_{x,y,z}_g` (converted with
-// standard_gravity_m_s2), rates `gyro_{x,y,z}_dps` or `_rad_s`; other columns are ignored.
+// Accelerations are `accel_{x,y,z}_m_s2`, `_g` or `_mg` (converted with
+// standard_gravity_m_s2), rates `gyro_{x,y,z}_dps` or `_rad_s` (units from the column
+// table, io/column_units.hpp); other columns are ignored. The header checks of the gyro
+// log apply (no repeated or conflicting columns), and the accelerometer's units are
+// checked against gravity (ImuLogReadOptions::gravity_check_m_s2).
 // `range_g=` / `range_m_s2=` and `range_dps=` in a comment line give full-scale ranges
 // for the saturation checks.
 //
