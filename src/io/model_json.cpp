@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 
 #include "imualign/core/units.hpp"
+#include "imualign/io/calibration_file.hpp"
 
 namespace imualign::io {
 
@@ -48,6 +49,13 @@ TriadModel read_model_file(const std::string& path) {
   const std::string format = f.string_or("format", "");
   if (format == "imualign-calibration") {
     check_format(j, path, format, kModelCalibrationMaxVersion);
+    // Any version (1-3): the gyro estimate of the file, as apply reads it.
+    const ImuCalibration cal = imu_calibration_from_json(j, path);
+    if (!cal.gyro) f.fail("gyro", "missing: this calibration has no gyro estimate to use as a gyro model");
+    TriadModel m;
+    m.M = cal.gyro->M;
+    m.b_rad_s = cal.gyro->bias_si;
+    return m;
   } else if (format == "imualign-truth") {
     check_format(j, path, format, 1);
   } else {
