@@ -8,6 +8,7 @@
 #include "cli_util.hpp"
 #include "command.hpp"
 #include "imualign/calib/accel_static.hpp"
+#include "imualign/core/units.hpp"
 #include "imualign/io/imu_log.hpp"
 
 namespace imualign::cli {
@@ -38,7 +39,7 @@ int run_accel(const AccelFlags& f) {
     o.gravity = f.gravity_m_s2;
     o.rotation_angle = f.rotation_angle_deg;
     const auto r = calib::ferraris_calibration(calib::ferraris_regions(s.part, s.accel_raw, s.gyro_raw, s.path), o);
-    ImuCalibration imu = calib::ferraris_imu_calibration(r);
+    ImuCalibration imu = calib::ferraris_imu_calibration(r, units::kRadPerDeg);  // --rotation-angle-deg
     const std::vector<InputDigest> inputs = digest_inputs({{"imucal_session", f.imucal}});
     imu.accel->provenance.inputs = imu.gyro->provenance.inputs = imu.gyro_g_sensitivity->provenance.inputs = inputs;
     write_calibration(f.out, io::imu_calibration_to_json(imu));

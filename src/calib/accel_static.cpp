@@ -528,8 +528,8 @@ void update_accel_check(AccelCalibration& r, double suspect_p_value, double mode
                "non-linearity) or a pose was not still; look at the pose residuals");
 }
 
-ImuCalibration ferraris_imu_calibration(const FerrarisResult& r) {
-  constexpr double d2r = units::kRadPerDeg;
+ImuCalibration ferraris_imu_calibration(const FerrarisResult& r, double gyro_unit_rad_s) {
+  const double d2r = gyro_unit_rad_s;
   // 39 Ferraris outputs -> (M_a 9, b_a 3, M_g 9, b_g 3 in rad/s, K_ga 9 in rad/s per m/s^2).
   const auto map = [&](const Eigen::Matrix<double, kFerrarisOut, 1>& v) {
     Eigen::Matrix3d Kg = Eigen::Vector3d(v.segment<3>(0)).asDiagonal(), Rg, Kga, Ra;
@@ -574,7 +574,9 @@ ImuCalibration ferraris_imu_calibration(const FerrarisResult& r) {
     e.provenance.tool_version = tool_version();
     e.check = untested_check("the Ferraris closed form fits its six poses and three rotations exactly (no redundancy)");
     e.notes = r.notes;
-    e.notes.push_back("Ferraris closed form (imucal conventions): raw inputs taken as m/s^2 and deg/s");
+    e.notes.push_back(gyro_unit_rad_s == units::kRadPerDeg
+                          ? "Ferraris closed form (imucal conventions): raw inputs taken as m/s^2 and deg/s"
+                          : "Ferraris closed form (imucal conventions): raw inputs taken as m/s^2 and the rotation angle's unit per s");
     complete_estimate(e);
     return e;
   };

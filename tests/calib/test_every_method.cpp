@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <fstream>
 #include <functional>
 #include <random>
@@ -35,6 +36,7 @@ struct Case {
   ImuCalibration calibration;
   std::optional<TriadModel> gyro_truth;   // bias rad/s
   std::optional<TriadModel> accel_truth;  // bias m/s^2 (in b_rad_s)
+  Eigen::Matrix3d K_ga_truth = Eigen::Matrix3d::Zero();  // rad/s per m/s^2
 };
 
 Eigen::Vector3d noise3(std::mt19937_64& rng, double s) {
@@ -165,6 +167,50 @@ Case field_case() {
   return c;
 }
 
+// A Ferraris session in SI (gravity 9.80665 m/s^2, rotations of -2 pi rad: the gyro unit is
+// rad/s): six faces of 2 s and three -360 deg turns (4 s, 1 - cos rate, 0.2 s rest on either
+// side) about x, y, z with another axis up (gravity turns in the sensor frame).
+//   accel = M_a f + b_a + noise,   gyro = M_g omega + K_ga f + b_g + noise
+Case ferraris_case() {
+  const double fs = 100.0, g = 9.80665, sa = 0.01, sg = 0.002;
+  std::mt19937_64 rng(16);
+  TriadModel acc, gyr;
+  acc.M = compose(Eigen::Vector3d(1.02, 0.98, 1.01), Eigen::Vector3d(0.004, -0.003, 0.002),
+                  rotation_from_vector(Eigen::Vector3d(0.01, -0.02, 0.015)));
+  acc.b_rad_s = Eigen::Vector3d(0.12, -0.08, 0.05);
+  gyr = test::general_gyro();
+  Eigen::Matrix3d K;
+  K << 0.002, -0.001, 0.0005, 0.001, 0.003, -0.002, -0.0015, 0.0, 0.001;
+  calib::FerrarisRegions r;
+  for (int h = 0; h < 6; ++h) {
+    const Eigen::Vector3d f = (h % 2 == 0 ? g : -g) * Eigen::Matrix3d::Identity().col(h / 2);  // x_p, x_a, ...
+    for (int i = 0; i < 200; ++i) {
+      r.accel_static[static_cast<std::size_t>(h)].push_back(acc.measure(f) + noise3(rng, sa));
+      r.gyro_static[static_cast<std::size_t>(h)].push_back(K * f + gyr.b_rad_s + noise3(rng, sg));
+    }
+  }
+  const double T = 4.0, rest = 0.2, angle = -2.0 * M_PI;
+  for (int j = 0; j < 3; ++j) {
+    const Eigen::Vector3d e = Eigen::Matrix3d::Identity().col(j);
+    const Eigen::Vector3d up = Eigen::Matrix3d::Identity().col((j + 1) % 3) * g;  // f at the start
+    const int n = static_cast<int>(std::llround((T + 2 * rest) * fs));
+    for (int i = 0; i < n; ++i) {
+      const double s = std::clamp((i / fs - rest) / T, 0.0, 1.0);
+      const double th = angle * (s - std::sin(2 * M_PI * s) / (2 * M_PI));
+      const double w = angle * (1 - std::cos(2 * M_PI * s)) / T;
+      const Eigen::Vector3d f = rotation_from_vector(e * th).transpose() * up;
+      r.accel_rotation[static_cast<std::size_t>(j)].push_back(acc.measure(f) + noise3(rng, sa));
+      r.gyro_rotation[static_cast<std::size_t>(j)].push_back(gyr.M * (e * w) + K * f + gyr.b_rad_s + noise3(rng, sg));
+    }
+  }
+  calib::FerrarisOptions o;
+  o.gravity = g;
+  o.rotation_angle = angle;
+  o.sample_rate_hz = fs;
+  Case c{"ferraris", calib::ferraris_imu_calibration(calib::ferraris_calibration(r, o), 1.0), gyr, acc, K};
+  return c;
+}
+
 // Per-axis 1-sigma of e = A(theta) (M_true x + b_true - b(theta)) - x at the estimate.
 Eigen::Vector3d error_sigma(const TriadEstimate& e, const TriadModel& truth, const Eigen::Vector3d& x) {
   const Eigen::Vector3d y = truth.M * x + truth.b_rad_s;
@@ -185,6 +231,40 @@ Eigen::Vector3d error_sigma(const TriadEstimate& e, const TriadModel& truth, con
     J.col(p) = (err(a) - err(b)) / (2 * h);
   }
   return (J * e.covariance * J.transpose()).diagonal().cwiseMax(0.0).cwiseSqrt();
+}
+
+// The gyro with g-sensitivity: e = A (M_t w + K_t f + b_t - b - K f) - w over (M, b, K),
+// the covariance taken block-diagonal (gyro, K_ga); f is the true specific force (the
+// accelerometer's own error enters through K f, below 1e-3 of this for |K| ~ 1e-3).
+Eigen::Vector3d gyro_error_sigma(const TriadEstimate& e, const GSensitivity& k, const TriadModel& truth,
+                                 const Eigen::Matrix3d& K_truth, const Eigen::Vector3d& w, const Eigen::Vector3d& f) {
+  const Eigen::Vector3d y = truth.M * w + K_truth * f + truth.b_rad_s;
+  Eigen::Matrix<double, 21, 1> th;
+  for (int i = 0; i < 9; ++i) {
+    th(i) = e.M(i / 3, i % 3);
+    th(12 + i) = k.K_ga_rad_s_per_m_s2(i / 3, i % 3);
+  }
+  th.segment<3>(9) = e.bias_si;
+  const auto err = [&](const Eigen::Matrix<double, 21, 1>& t) {
+    Eigen::Matrix3d M, K;
+    for (int i = 0; i < 9; ++i) {
+      M(i / 3, i % 3) = t(i);
+      K(i / 3, i % 3) = t(12 + i);
+    }
+    return Eigen::Vector3d(M.inverse() * (y - t.segment<3>(9) - K * f) - w);
+  };
+  Eigen::Matrix<double, 3, 21> J;
+  for (int p = 0; p < 21; ++p) {
+    const double h = 1e-7 * std::max(1.0, std::fabs(th(p)));
+    Eigen::Matrix<double, 21, 1> a = th, b = th;
+    a(p) += h;
+    b(p) -= h;
+    J.col(p) = (err(a) - err(b)) / (2 * h);
+  }
+  Eigen::Matrix<double, 21, 21> C = Eigen::Matrix<double, 21, 21>::Zero();
+  C.topLeftCorner<12, 12>() = e.covariance;
+  C.bottomRightCorner<9, 9>() = k.covariance;
+  return (J * C * J.transpose()).diagonal().cwiseMax(0.0).cwiseSqrt();
 }
 
 class EveryCalibrationMethod : public ::testing::TestWithParam<std::function<Case()>> {};
@@ -226,13 +306,14 @@ TEST_P(EveryCalibrationMethod, WriteReadApplyGivesTheTruthWithinTheReportedSigma
       const Eigen::Vector3d a = c.accel_truth->measure(f);
       log << ',' << a(0) << ',' << a(1) << ',' << a(2);
     }
-    const Eigen::Vector3d g = gyro_truth.measure(w);
+    const Eigen::Vector3d g = gyro_truth.measure(w) + c.K_ga_truth * f;
     log << ',' << g(0) << ',' << g(1) << ',' << g(2) << '\n';
   }
   const std::string in = dir.write("in.csv", log.str()), out = dir.file("out.csv");
   io::ImuCorrection corr;
   if (back.gyro) corr.gyro = back.gyro->correction();
   if (back.accel) corr.accel = back.accel->correction();
+  if (back.gyro_g_sensitivity) corr.K_ga_rad_s_per_m_s2 = back.gyro_g_sensitivity->K_ga_rad_s_per_m_s2;
   corr.pass_gyro = !back.gyro;  // the log always has gyro columns (the parser needs them)
   io::CorrectLogOptions o;
   o.decimals = 12;
@@ -255,7 +336,9 @@ TEST_P(EveryCalibrationMethod, WriteReadApplyGivesTheTruthWithinTheReportedSigma
     }
     if (back.gyro) {
       const Eigen::Vector3d wc(v[at], v[at + 1], v[at + 2]);
-      const Eigen::Vector3d s = error_sigma(*back.gyro, *c.gyro_truth, w_true[k]);
+      const Eigen::Vector3d s = back.gyro_g_sensitivity
+                                    ? gyro_error_sigma(*back.gyro, *back.gyro_g_sensitivity, *c.gyro_truth, c.K_ga_truth, w_true[k], f_true[k])
+                                    : error_sigma(*back.gyro, *c.gyro_truth, w_true[k]);
       for (int i = 0; i < 3; ++i) EXPECT_LE(std::fabs(wc(i) - w_true[k](i)), 5 * s(i) + 1e-9) << "gyro row " << k << " axis " << i;
     }
   }
@@ -268,8 +351,9 @@ const std::vector<std::function<Case()>> kCases = {
     angle_case,
     rigid_case,
     accel_least_squares_case,
-    field_case};
-const char* const kNames[] = {"least_squares", "opposite_pairs", "single_axis", "angle", "rigid", "accel_least_squares", "field"};
+    field_case,
+    ferraris_case};
+const char* const kNames[] = {"least_squares", "opposite_pairs", "single_axis", "angle", "rigid", "accel_least_squares", "field", "ferraris"};
 std::string case_name(const ::testing::TestParamInfo<std::function<Case()>>& info) { return kNames[info.index]; }
 
 INSTANTIATE_TEST_SUITE_P(Issue11, EveryCalibrationMethod, ::testing::ValuesIn(kCases), case_name);

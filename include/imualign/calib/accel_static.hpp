@@ -83,10 +83,11 @@ FerrarisResult ferraris_calibration(const FerrarisRegions& regions, const Ferrar
 // The Ferraris result as the project's IMU calibration (frame "fixture": the six poses'
 // axes): accelerometer M = K_a R_a, b = b_a; gyro M = K_g R_g, b = b_g (deg/s -> rad/s);
 // g-sensitivity K_ga (deg/s -> rad/s per m/s^2); covariances J C J^T from the 39x39
-// covariance (J by central differences). The raw inputs are taken as m/s^2 and deg/s
-// (imucal's calibrated units with gravity in m/s^2 and the rotation angle in deg): apply
-// the file to a log whose columns hold the same raw numbers under _m_s2 and _dps.
-ImuCalibration ferraris_imu_calibration(const FerrarisResult& r);
+// covariance (J by central differences). gyro_unit_rad_s: rad/s per calibrated gyro
+// unit (pi/180 for imucal's rotation angle in deg; 1 for an angle in rad); gravity must
+// have been given in m/s^2. The raw inputs are taken as m/s^2 and that gyro unit: apply
+// the file to a log whose columns hold the same raw numbers under _m_s2 and _dps (_rad_s).
+ImuCalibration ferraris_imu_calibration(const FerrarisResult& r, double gyro_unit_rad_s = 0.017453292519943295);
 
 // imu_tk's T K from (a_yz, a_zy, a_zx, s_x, s_y, s_z): T = [1 -a_yz a_zy; 0 1 -a_zx; 0 0 1].
 template <typename T>
