@@ -68,3 +68,15 @@ imualign_cli_test(NAME catalogue.spine_combine_no_gyro EXIT 1 ARGS combine --gyr
   --accel ${sp}/spine_cal_accel.json --out spine_combine_no_gyro.json
   STDERR_HAS "spine_cal_accel.json: gyro: missing: --gyro needs a file with a gyro block"
   MUST_NOT_EXIST spine_combine_no_gyro.json)
+
+# calibrate-accel --out: the Ferraris file holds accelerometer, gyro and g-sensitivity
+# (real imucal session, when ../shared/data is present).
+if(EXISTS ${IMUALIGN_SHARED_DATA}/imucal/annotated_session.csv)
+  imualign_cli_test(NAME catalogue.spine_ferraris_out ARGS calibrate-accel --imucal ${IMUALIGN_SHARED_DATA}/imucal/annotated_session.csv
+    --sample-rate-hz 204.8 --gravity-m-s2 9.81 --out spine_ferraris.json STDERR "calibrate-accel: wrote spine_ferraris.json"
+    MUST_EXIST spine_ferraris.json)
+  imualign_cli_test(NAME catalogue.spine_ferraris_has_both DEPENDS catalogue.spine_ferraris_out EXIT 1
+    ARGS combine --gyro spine_ferraris.json --accel ${sp}/spine_cal_accel.json --out spine_ferraris_combined.json
+    STDERR_HAS "spine_ferraris.json: accelerometer: this file already holds an accelerometer block"
+    MUST_NOT_EXIST spine_ferraris_combined.json)
+endif()
