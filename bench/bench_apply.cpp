@@ -19,6 +19,7 @@
 #include "imualign/core/units.hpp"
 #include "imualign/io/atomic_file.hpp"
 #include "imualign/io/correct_log.hpp"
+#include "imualign/io/csv.hpp"
 #include "imualign/io/gyro_log.hpp"
 
 using namespace imualign;
@@ -42,7 +43,9 @@ void report(const char* what, const io::CorrectLogStats& s, double secs) {
 
 int main(int argc, char** argv) {
   if (argc < 3) {
-    std::fprintf(stderr, "usage: bench_apply generate FILE [ROWS] | parse FILE | apply FILE OUT\n");
+    std::fprintf(stderr,
+                 "usage: bench_apply generate FILE [ROWS] | parse FILE | apply FILE OUT | generate-imu FILE [ROWS] | "
+                 "apply-imu FILE OUT\n");
     return 2;
   }
   const std::string mode = argv[1], file = argv[2];
@@ -61,6 +64,48 @@ int main(int argc, char** argv) {
     w.flush();
     out.commit();
     std::printf("generate rows %lld  %.3f s\n", rows, seconds());
+  } else if (mode == "generate-imu") {  // 6 channels: accelerometer (m/s^2) and gyro (deg/s)
+    const long long rows = argc > 3 ? std::atoll(argv[3]) : 10000000LL;
+    io::AtomicFile out(file);
+    out.write(std::string("# imualign-log v1 source=bench_apply sample_rate_hz=2000\n"
+                          "t_s,accel_x_m_s2,accel_y_m_s2,accel_z_m_s2,gyro_x_dps,gyro_y_dps,gyro_z_dps\n"));
+    std::mt19937_64 rng(1);
+    std::normal_distribution<double> n(0.0, 0.1);
+    std::string buf;
+    buf.reserve(1 << 22);
+    char line[256];
+    for (long long k = 0; k < rows; ++k) {
+      const double t = static_cast<double>(k) / 2000.0;
+      const double v[6] = {0.3 + 0.01 * n(rng), -0.2 + 0.01 * n(rng), 9.8 + 0.01 * n(rng),
+                           100.0 * std::sin(0.01 * t) + n(rng), n(rng), -50.0 + n(rng)};
+      char* p = io::format_fixed(line, t, 6);
+      for (double x : v) {
+        *p++ = ',';
+        p = io::format_fixed(p, x, 9);
+      }
+      *p++ = '\n';
+      buf.append(line, static_cast<std::size_t>(p - line));
+      if (buf.size() > (1u << 22) - 256) {
+        out.write(buf);
+        buf.clear();
+      }
+    }
+    out.write(buf);
+    out.commit();
+    std::printf("generate-imu rows %lld  %.3f s\n", rows, seconds());
+  } else if (mode == "apply-imu" && argc > 3) {  // accelerometer, gyro and g-sensitivity
+    TriadModel g, a;
+    g.M = compose(Eigen::Vector3d(1.0015, 0.999, 1.0005), Eigen::Vector3d::Constant(units::deg_to_rad(0.05)),
+                  rotation_from_vector(Eigen::Vector3d(0.0123, -0.0123, 0.0123)));
+    g.b_rad_s = units::dps_to_rad_s(1.0) * Eigen::Vector3d(0.2, -0.2, 0.2);
+    a.M = compose(Eigen::Vector3d(1.01, 0.99, 1.0), Eigen::Vector3d::Constant(0.001), Eigen::Matrix3d::Identity());
+    a.b_rad_s = Eigen::Vector3d(0.05, -0.02, 0.1);
+    io::ImuCorrection c;
+    c.gyro = make_correction(g);
+    c.accel = make_correction(a);
+    c.K_ga_rad_s_per_m_s2 = Eigen::Matrix3d::Identity() * 1e-4;
+    const auto stats = io::correct_imu_log(file, argv[3], c);
+    report("apply-imu", stats, seconds());
   } else if (mode == "parse") {
     const auto stats = io::parse_log_only(file);
     report("parse", stats, seconds());

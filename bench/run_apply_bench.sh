@@ -35,3 +35,20 @@ def times(path):
 a, b = times(f"{work}/log.csv"), times(f"{work}/out_cli.csv")
 print(f"check    rows in {len(a) - 1}, rows out {len(b) - 1}, time stamps identical: {a == b}")
 PY
+
+# Issue 11: both sensors, 6 channels (accelerometer, gyro with g-sensitivity).
+"$bin/bench_apply" generate-imu "$work/imu.csv" "$rows"
+"$bin/bench_apply" apply-imu "$work/imu.csv" "$work/imu_lib.csv"
+rm -f "$work/log.csv" "$work/out_lib.csv" "$work/out_cli.csv" "$work/imu_lib.csv"
+python3 - "$bin/imualign" "$work" "$root/tests/cli/catalogue/spine_cal_imu.json" <<'PY'
+import os, resource, subprocess, sys, time
+exe, work, cal = sys.argv[1], sys.argv[2], sys.argv[3]
+size = os.path.getsize(f"{work}/imu.csv")
+t0 = time.monotonic()
+r = subprocess.run([exe, "apply", "--calibration", cal, "--in", f"{work}/imu.csv", "--out", f"{work}/imu_cli.csv",
+                    "--quiet"], capture_output=True, text=True)
+dt = time.monotonic() - t0
+peak_mb = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024.0
+print(f"cli-imu  {r.stderr.strip()}  wall {dt:.3f} s ({size / 1e6 / dt:.0f} MB/s of input)  peak RSS {peak_mb:.1f} MB"
+      f"  exit {r.returncode}")
+PY
