@@ -153,6 +153,28 @@ void bind_core(py::module_& m) {
       [](const std::string& path, const ImuCalibration& c) { io::write_file_atomic(path, io::dump(io::imu_calibration_to_json(c))); },
       py::arg("path"), py::arg("calibration"), "Writes a version-3 calibration file (atomically)");
 
+  m.def(
+      "correct_imu_log",
+      [](const std::string& in, const std::string& out, const ImuCalibration& c, bool gyro_only, bool accel_only,
+         int decimals) {
+        io::ImuCorrection k;
+        if (c.gyro && !accel_only) k.gyro = c.gyro->correction();
+        if (c.accel && !gyro_only) k.accel = c.accel->correction();
+        if (c.gyro_g_sensitivity && k.gyro && k.accel) k.K_ga_rad_s_per_m_s2 = c.gyro_g_sensitivity->K_ga_rad_s_per_m_s2;
+        k.pass_accel = gyro_only;
+        k.pass_gyro = accel_only;
+        io::CorrectLogOptions o;
+        o.decimals = decimals;
+        o.provenance = "corrected by imualign (Python): f = A_a (a - b_a), omega = A_g (G - b_g - K_ga f)";
+        py::gil_scoped_release release;
+        return io::correct_imu_log(in, out, k, o).rows;
+      },
+      py::arg("input_path"), py::arg("output_path"), py::arg("calibration"), py::arg("gyro_only") = false,
+      py::arg("accel_only") = false, py::arg("decimals") = 9,
+      "Streams a log CSV through a whole-IMU calibration (accelerometer first, then the gyro with its "
+      "g-sensitivity; the refusals of `imualign apply` for missing sensors); returns the rows written. "
+      "Unlike `apply`, it does not refuse suspect or ill-conditioned calibrations: check calibration.suspect()");
+
   // Calibration files (compatibility view: gyro model and accelerometer model).
   py::class_<io::AccelModel>(m, "AccelModel", "Accelerometer: a_measured = M a_global + b (b_m_s2 in m/s^2)")
       .def(py::init<>())

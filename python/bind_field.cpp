@@ -88,6 +88,17 @@ void bind_field(py::module_& m) {
       .def_readonly("rms_norm_error_m_s2", &AccelCalibration::rms_norm_error_m_s2);
   m.def("calibrate_accel_static", &calibrate_accel_static, py::arg("poses"), py::arg("options") = AccelStaticOptions{},
         "Accelerometer from static poses: six-position or least squares on |f| = g");
+  py::class_<AccelStaticSession>(m, "AccelStaticSession")
+      .def_readonly("statics", &AccelStaticSession::statics)
+      .def_readonly("result", &AccelStaticSession::result);
+  m.def(
+      "calibrate_accel_log",
+      [](const io::ImuLog& log, const AccelStaticOptions& o) {
+        py::gil_scoped_release release;
+        return calibrate_accel_log(log, o);
+      },
+      py::arg("log"), py::arg("options") = AccelStaticOptions{},
+      "What `imualign calibrate-accel --log` runs: detect and check the static poses, calibrate");
 
   py::class_<FieldCalibrationOptions>(m, "FieldCalibrationOptions")
       .def(py::init<>())

@@ -90,3 +90,28 @@ def test_imu_calibration_is_the_estimate_of_every_method(session_files, tmp_path
     np.testing.assert_allclose(back.gyro.covariance, s.result.estimate.covariance, rtol=1e-15, atol=0)
     assert back.gyro.kind == ia.TriadKind.gyro
     assert back.gyro.provenance.method == "least-squares"
+
+
+def test_correct_imu_log_corrects_both_sensors(tmp_path):
+    imu = ia.ImuCalibration()
+    g, a = ia.TriadEstimate(), ia.TriadEstimate()
+    g.M = np.diag([1.01, 0.99, 1.0])
+    g.bias_si = np.array([0.01, 0.0, -0.01])
+    a.kind = ia.TriadKind.accelerometer
+    a.M = np.diag([1.02, 1.0, 0.98])
+    a.bias_si = np.array([0.1, -0.1, 0.0])
+    imu.gyro, imu.accel = ia.complete_estimate(g), ia.complete_estimate(a)
+    log = tmp_path / "imu.csv"
+    log.write_text("t_s,accel_x_m_s2,accel_y_m_s2,accel_z_m_s2,gyro_x_rad_s,gyro_y_rad_s,gyro_z_rad_s\n"
+                   "0.0,1.12,-0.1,9.8,0.111,0.2,-0.31\n0.01,1.12,-0.1,9.8,0.111,0.2,-0.31\n")
+    assert ia.correct_imu_log(str(log), str(tmp_path / "out.csv"), imu, decimals=12) == 2
+    row = (tmp_path / "out.csv").read_text().splitlines()[-1].split(",")
+    f = np.linalg.solve(a.M, np.array([1.12, -0.1, 9.8]) - a.bias_si)
+    w = np.linalg.solve(g.M, np.array([0.111, 0.2, -0.31]) - g.bias_si)
+    np.testing.assert_allclose([float(x) for x in row[1:4]], f, atol=1e-11)
+    np.testing.assert_allclose([float(x) for x in row[4:7]], w, atol=1e-11)
+    only_gyro = ia.ImuCalibration()
+    only_gyro.gyro = imu.gyro
+    with pytest.raises(Exception, match="--gyro-only"):
+        ia.correct_imu_log(str(log), str(tmp_path / "out2.csv"), only_gyro)
+    assert not (tmp_path / "out2.csv").exists()
