@@ -96,10 +96,19 @@ TEST(FieldCalibration, NoWorseThanImuTkOnTheT265Log) {
 //  - scale (diagonal of M): accelerometer within 1.5e-3, gyro within 2.5e-3;
 //  - accelerometer bias within 5e-3 m/s^2; gyro bias within 5e-4 rad/s (imu_tk takes it as
 //    the mean of the first 50 s at rest; ours is fitted over all static rows);
-//  - misalignment (off-diagonal): the two DISAGREE by up to 0.035 (2 deg): accelerometer
-//    T_a(0,2) 0.057 (imu_tk) vs 0.023 (ours). The bound 0.04 only records the size of the
-//    disagreement; which is right is open (docs/trust.md): our gravity-direction residual
-//    (0.24 deg rms vs 1.79 for imu_tk's result) is our own objective and cannot decide it.
+//  - misalignment (off-diagonal): imu_tk fits the accelerometer by the gravity norm alone
+//    (its MultiPosAccResidual g - |T K (a - b)|, same T K form and parameters as our
+//    accel_tk_matrix; upper-triangular T K is the Cholesky factor of A^T A, so there is no
+//    frame rotation between the two). On these poses that cost barely constrains the
+//    misalignment: our accel-only fit's 1-sigma is 0.02-0.035 per term, imu_tk's published
+//    T, K, b sit in the same flat valley (rms(|f|-g) over the pose means 0.0063 vs 0.0055 at
+//    our minimum) and differ from our accel-only fit by at most 1.9 sigma; imu_tk's own
+//    estimator re-run on our intervals moves T(0,1) and T(0,2) by 0.02-0.05 with the sample
+//    choice. So the accelerometer misalignment is compared within 3 sigma of our accel-only fit,
+//    and our joint refinement (gyro directions between poses: 1-sigma 0.008-0.009) against
+//    imu_tk within 3 sigma of the combined spread. The gyro's M is expressed in the
+//    accelerometer frame, so its off-diagonal terms inherit that spread; the frame-free
+//    quantity, the angles between the gyro's sensitive axes, agree within 0.21 deg (bound 0.35).
 TEST(FieldCalibration, ParametersAgreeWithImuTkOnItsIntervals) {
   const std::string dir = std::string(IMUALIGN_SHARED_DATA) + "/imu_tk_t265";
   if (!std::filesystem::exists(dir + "/t265_acc.mat")) GTEST_SKIP() << "shared data absent: " << dir;
@@ -131,8 +140,43 @@ TEST(FieldCalibration, ParametersAgreeWithImuTkOnItsIntervals) {
   EXPECT_LT(dMg.diagonal().cwiseAbs().maxCoeff(), 2.5e-3);
   EXPECT_LT(dba.cwiseAbs().maxCoeff(), 5e-3);
   EXPECT_LT(dbg.cwiseAbs().maxCoeff(), 5e-4);
-  EXPECT_LT(offa.cwiseAbs().maxCoeff(), 0.04);
-  EXPECT_LT(offg.cwiseAbs().maxCoeff(), 0.04);
+  // Accelerometer misalignment: our accel-only fit (imu_tk's objective) and the joint one.
+  calib::FieldCalibrationOptions o_acc = o;
+  o_acc.joint_refinement = false;
+  const auto r_acc = calib::field_calibrate(log, o_acc);
+  const auto rms_on_poses = [&](const Eigen::Matrix3d& A, const Eigen::Vector3d& b) {
+    double ss = 0.0;
+    for (const auto& s : r.statics.intervals) ss += std::pow((A * (s.mean_accel_m_s2 - b)).norm() - 9.8016, 2);
+    return std::sqrt(ss / static_cast<double>(r.statics.intervals.size()));
+  };
+  const double rms_ours = rms_on_poses(r_acc.accel.A_a, r_acc.accel.b_a_m_s2);
+  const double rms_tk = rms_on_poses(Ta * Ka.asDiagonal(), Ba);
+  std::printf("gravity norm over the pose means: ours (accel only) %.5f, imu_tk %.5f m/s^2\n", rms_ours, rms_tk);
+  EXPECT_LE(rms_ours, rms_tk);        // our fit is the minimum of imu_tk's objective on these poses
+  EXPECT_LT(rms_tk, 1.25 * rms_ours);  // and imu_tk's result lies in the same valley
+  for (int i = 0; i < 3; ++i) {
+    for (int j = i + 1; j < 3; ++j) {
+      const double s_acc = r_acc.accel.sigma_M(i, j), s_joint = r.accel.sigma_M(i, j);
+      const double d_acc = r_acc.accel.M_a(i, j) - Ma_tk(i, j);
+      std::printf("  M_a(%d,%d): imu_tk %+.4f, accel-only %+.4f (sigma %.4f), joint %+.4f (sigma %.4f)\n", i, j,
+                  Ma_tk(i, j), r_acc.accel.M_a(i, j), s_acc, r.accel.M_a(i, j), s_joint);
+      EXPECT_LT(std::fabs(d_acc), 3.0 * s_acc) << i << j;  // measured: at most 1.9 sigma
+      EXPECT_LT(std::fabs(dMa(i, j)), 3.0 * std::hypot(s_acc, s_joint)) << i << j;
+    }
+  }
+  // Gyro: angles between the sensitive axes (rows of M_g), independent of the frame.
+  const auto axis_angles_deg = [](const Eigen::Matrix3d& M) {
+    Eigen::Vector3d a;
+    for (int k = 0; k < 3; ++k) {
+      const int i = k < 2 ? 0 : 1, j = k == 0 ? 1 : 2;
+      a(k) = units::rad_to_deg(std::acos(M.row(i).normalized().dot(M.row(j).normalized())));
+    }
+    return a;
+  };
+  const Eigen::Vector3d ang_ours = axis_angles_deg(r.gyro.model.M), ang_tk = axis_angles_deg(Mg_tk);
+  std::printf("gyro axis angles xy xz yz: ours %.3f %.3f %.3f, imu_tk %.3f %.3f %.3f deg\n", ang_ours(0), ang_ours(1),
+              ang_ours(2), ang_tk(0), ang_tk(1), ang_tk(2));
+  EXPECT_LT((ang_ours - ang_tk).cwiseAbs().maxCoeff(), 0.35);
 }
 
 TEST(FieldCalibration, AShockDuringAMoveIsFlaggedSuspect) {
