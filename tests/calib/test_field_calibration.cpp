@@ -102,11 +102,14 @@ TEST(FieldCalibration, NoWorseThanImuTkOnTheT265Log) {
 //    frame rotation between the two). On these poses that cost barely constrains the
 //    misalignment: our accel-only fit's 1-sigma is 0.02-0.035 per term, imu_tk's published
 //    T, K, b sit in the same flat valley (rms(|f|-g) over the pose means 0.0063 vs 0.0055 at
-//    our minimum) and differ from our accel-only fit by at most 1.9 sigma; imu_tk's own
-//    estimator re-run on our intervals moves T(0,1) and T(0,2) by 0.02-0.05 with the sample
-//    choice. So the accelerometer misalignment is compared within 3 sigma of our accel-only fit,
-//    and our joint refinement (gyro directions between poses: 1-sigma 0.008-0.009) against
-//    imu_tk within 3 sigma of the combined spread. The gyro's M is expressed in the
+//    our minimum) and differ from our accel-only fit by at most 1.9 sigma. imu_tk's estimator
+//    re-implemented (index-based detector, first 100 samples per interval) reproduces its
+//    log exactly at multiplier 2 (41 intervals, cost 0.548731, T(0,2) -0.0575) and gives
+//    T(0,2) from -0.057 to -0.010 and T(0,1) from 0.019 to 0.064 over multipliers 2..10:
+//    imu_tk's own spread is the size of the disagreement. So the accelerometer misalignment
+//    is compared within 3 sigma of our accel-only fit, and our joint refinement (the gyro's
+//    gravity directions between poses add information: 1-sigma 0.008-0.009) within 3 sigma
+//    of the two sigmas combined. The gyro's M is expressed in the
 //    accelerometer frame, so its off-diagonal terms inherit that spread; the frame-free
 //    quantity, the angles between the gyro's sensitive axes, agree within 0.21 deg (bound 0.35).
 TEST(FieldCalibration, ParametersAgreeWithImuTkOnItsIntervals) {
