@@ -152,17 +152,17 @@ TEST(FieldCalibration, ParametersAgreeWithImuTkOnItsIntervals) {
     for (const auto& s : r.statics.intervals) ss += std::pow((A * (s.mean_accel_m_s2 - b)).norm() - 9.8016, 2);
     return std::sqrt(ss / static_cast<double>(r.statics.intervals.size()));
   };
-  const double rms_ours = rms_on_poses(r_acc.accel.A_a, r_acc.accel.b_a_m_s2);
+  const double rms_ours = rms_on_poses(r_acc.accel.estimate.A, r_acc.accel.estimate.bias_si);
   const double rms_tk = rms_on_poses(Ta * Ka.asDiagonal(), Ba);
   std::printf("gravity norm over the pose means: ours (accel only) %.5f, imu_tk %.5f m/s^2\n", rms_ours, rms_tk);
   EXPECT_LE(rms_ours, rms_tk);        // our fit is the minimum of imu_tk's objective on these poses
   EXPECT_LT(rms_tk, 1.25 * rms_ours);  // and imu_tk's result lies in the same valley
   for (int i = 0; i < 3; ++i) {
     for (int j = i + 1; j < 3; ++j) {
-      const double s_acc = r_acc.accel.sigma_M(i, j), s_joint = r.accel.sigma_M(i, j);
-      const double d_acc = r_acc.accel.M_a(i, j) - Ma_tk(i, j);
+      const double s_acc = r_acc.accel.estimate.sigma_M(i, j), s_joint = r.accel.estimate.sigma_M(i, j);
+      const double d_acc = r_acc.accel.estimate.M(i, j) - Ma_tk(i, j);
       std::printf("  M_a(%d,%d): imu_tk %+.4f, accel-only %+.4f (sigma %.4f), joint %+.4f (sigma %.4f)\n", i, j,
-                  Ma_tk(i, j), r_acc.accel.M_a(i, j), s_acc, r.accel.M_a(i, j), s_joint);
+                  Ma_tk(i, j), r_acc.accel.estimate.M(i, j), s_acc, r.accel.estimate.M(i, j), s_joint);
       EXPECT_LT(std::fabs(d_acc), 3.0 * s_acc) << i << j;  // measured: at most 1.9 sigma
       EXPECT_LT(std::fabs(dMa(i, j)), 3.0 * std::hypot(s_acc, s_joint)) << i << j;
     }
@@ -176,7 +176,7 @@ TEST(FieldCalibration, ParametersAgreeWithImuTkOnItsIntervals) {
     }
     return a;
   };
-  const Eigen::Vector3d ang_ours = axis_angles_deg(r.gyro.model.M), ang_tk = axis_angles_deg(Mg_tk);
+  const Eigen::Vector3d ang_ours = axis_angles_deg(r.gyro.estimate.M), ang_tk = axis_angles_deg(Mg_tk);
   std::printf("gyro axis angles xy xz yz: ours %.3f %.3f %.3f, imu_tk %.3f %.3f %.3f deg\n", ang_ours(0), ang_ours(1),
               ang_ours(2), ang_tk(0), ang_tk(1), ang_tk(2));
   EXPECT_LT((ang_ours - ang_tk).cwiseAbs().maxCoeff(), 0.35);
