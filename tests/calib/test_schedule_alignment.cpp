@@ -81,7 +81,7 @@ std::string error_of(const std::function<void()>& f) {
 
 double worst_z(const calib::RateTableResult& r, const Eigen::Matrix3d& truth) {
   double z = 0.0;
-  for (int i = 0; i < 9; ++i) z = std::max(z, std::fabs(r.model.M(i / 3, i % 3) - truth(i / 3, i % 3)) / r.sigma_M(i / 3, i % 3));
+  for (int i = 0; i < 9; ++i) z = std::max(z, std::fabs(r.estimate.M(i / 3, i % 3) - truth(i / 3, i % 3)) / r.estimate.sigma_M(i / 3, i % 3));
   return z;
 }
 
@@ -147,7 +147,7 @@ TEST(ScheduleAlignment, WithoutTheCheckTheLateLogGivesTheIssuesWrongAnswer) {
   const auto fit = calib::fit_segment_noise(log.rate_sensor_rad_s, segs, log.sample_interval_s);
   calib::assign_segment_noise(fit, log.sample_interval_s, segs);
   const auto r = calib::calibrate_rate_table(segs);
-  EXPECT_LT(r.decomposition.scale(0) - 1.0, -0.05);
+  EXPECT_LT(r.estimate.decomposition.scale(0) - 1.0, -0.05);
   EXPECT_GT(worst_z(r, adis_like(23).truth.M), 30.0);
 }
 
@@ -200,7 +200,7 @@ TEST(SegmentOutliers, OneGlitchSampleIsRejectedAndCounted) {
     EXPECT_EQ(s.outliers.total, 1u) << size;
     EXPECT_EQ(s.segmentation.segments[1].outliers, 1u) << size;
     // M moves by far less than its sigma (one sample of 1000 left out).
-    EXPECT_LT(((s.result.model.M - base.result.model.M).cwiseQuotient(base.result.sigma_M)).cwiseAbs().maxCoeff(), 0.2)
+    EXPECT_LT(((s.result.estimate.M - base.result.estimate.M).cwiseQuotient(base.result.estimate.sigma_M)).cwiseAbs().maxCoeff(), 0.2)
         << size;
   }
   // The check can fail: without rejection a 1e4-sigma glitch moves M by many sigma.
@@ -210,7 +210,7 @@ TEST(SegmentOutliers, OneGlitchSampleIsRejectedAndCounted) {
   off.segmentation.outliers.enabled = false;
   off.check_constancy = false;
   const auto s = calib::calibrate_rate_table_log(log, p.schedule, off);
-  EXPECT_GT(((s.result.model.M - base.result.model.M).cwiseQuotient(base.result.sigma_M)).cwiseAbs().maxCoeff(), 3.0);
+  EXPECT_GT(((s.result.estimate.M - base.result.estimate.M).cwiseQuotient(base.result.estimate.sigma_M)).cwiseAbs().maxCoeff(), 3.0);
 }
 
 TEST(SegmentOutliers, CleanDataGiveNoRejections) {
