@@ -15,6 +15,7 @@
 // reports the peak memory beyond the input, and with --reference compares a few taus with a
 // long-double evaluation of the definitions. Not part of ctest: 1e8 samples need ~1.6 GB.
 #include <sys/resource.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
@@ -22,6 +23,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <random>
 #include <sstream>
@@ -140,12 +142,22 @@ int run_cli(const std::string& self, const std::string& csv, double hours, doubl
     write_csv(csv, hours, rate_hz);
   }
   const std::string dir = self.substr(0, self.find_last_of('/') + 1);
+  // The outputs go to a fresh temporary folder, never to a system file (issue 12: as root,
+  // `--out /dev/null` once replaced the machine's /dev/null).
+  char pattern[] = "/tmp/bench_allan_XXXXXX";
+  if (::mkdtemp(pattern) == nullptr) {
+    std::perror("bench_allan: mkdtemp");
+    return 1;
+  }
+  const std::string work = pattern;
   const std::string cmd = "/usr/bin/time -f 'peak RSS %M KiB' " + dir + "imualign allan --in " + csv +
-                          " --quiet --target-deg-h 10 --json --out /dev/null > /dev/null";
+                          " --quiet --target-deg-h 10 --json --out " + work + "/curve.csv > " + work + "/allan.json";
   std::printf("%s\n", cmd.c_str());
   const auto t0 = std::chrono::steady_clock::now();
   const int rc = std::system(cmd.c_str());
   std::printf("imualign allan: %.2f s wall, exit %d\n", seconds_since(t0), rc);
+  std::error_code ec;
+  std::filesystem::remove_all(work, ec);
   return rc == 0 ? 0 : 1;
 }
 

@@ -4,9 +4,15 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
+#include <cstring>
+#include <map>
 #include <sstream>
 #include <stdexcept>
 #include <vector>
+
+#include "imualign/core/errors.hpp"
+#include "imualign/io/atomic_file.hpp"
 
 namespace imualign::cli {
 
@@ -60,8 +66,100 @@ Eigen::Vector3d parse_vector3(const std::string& text, const std::string& flag) 
 
 void print_json(const io::Json& j) {
   const std::string s = io::dump(j);
-  std::fwrite(s.data(), 1, s.size(), stdout);
-  std::fflush(stdout);
+  if (std::fwrite(s.data(), 1, s.size(), stdout) != s.size() || std::fflush(stdout) != 0) {
+    throw InputError(std::string("standard output: write failed: ") + std::strerror(errno));
+  }
+}
+
+const Files& files_of(const std::string& command) {
+  // Inputs, then outputs, of every subcommand. Keep in step with the flags: main() runs
+  // verify_files_table() on every start.
+  static const std::map<std::string, Files> table = {
+      {"simulate", {{"--schedule"}, {"--out", "--truth"}}},
+      {"calibrate", {{"--log", "--schedule", "--segments-table", "--truth"}, {"--out"}}},
+      {"apply", {{"--calibration", "--in"}, {"--out"}}},
+      {"budget", {{"--input"}, {"--out"}}},
+      {"impact", {{"--model", "--budget"}, {}}},
+      {"allowable", {{}, {}}},
+      {"plan", {{"--allan-csv", "--nominal-model"}, {"--schedule-out"}}},
+      {"calibrate-accel", {{"--imucal", "--log"}, {}}},
+      {"field-calibrate",
+       {{"--log", "--imu-tk-acc", "--imu-tk-gyro", "--compare-imu-tk-acc", "--compare-imu-tk-gyro"}, {"--out"}}},
+      {"segment", {{"--log", "--imu-tk-acc", "--imu-tk-gyro"}, {"--out"}}},
+      {"report", {{"--calibration", "--budget", "--allan"}, {"--out"}}},
+      {"export", {{"--calibration"}, {"--out"}}},
+      {"allan", {{"--in"}, {"--out", "--kalibr"}}},
+  };
+  static const Files none;
+  const auto it = table.find(command);
+  return it == table.end() ? none : it->second;
+}
+
+namespace {
+
+bool checks_existing_file(CLI::Option* opt) {
+  try {
+    opt->get_validator("FILE");
+    return true;
+  } catch (const CLI::OptionNotFound&) {
+    return false;
+  }
+}
+
+bool looks_like_output(const std::string& name) {
+  const auto ends_with = [&](const std::string& tail) {
+    return name.size() >= tail.size() && name.compare(name.size() - tail.size(), tail.size(), tail) == 0;
+  };
+  return name == "--out" || ends_with("-out") || name.rfind("--out-", 0) == 0 || name == "--kalibr";
+}
+
+}  // namespace
+
+void verify_files_table(CLI::App& app) {
+  for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) {
+    const Files& files = files_of(sub->get_name());
+    for (const auto* list : {&files.inputs, &files.outputs}) {
+      for (const auto& flag : *list) {
+        if (sub->get_option_no_throw(flag) == nullptr) {
+          throw std::logic_error("files table: " + sub->get_name() + " has no flag " + flag);
+        }
+      }
+    }
+    for (CLI::Option* opt : sub->get_options()) {
+      const std::string name = opt->get_name();
+      const bool listed = std::find(files.outputs.begin(), files.outputs.end(), name) != files.outputs.end();
+      if (looks_like_output(name) && !listed) {
+        throw std::logic_error("files table: " + sub->get_name() + " " + name + " looks like an output but is not listed");
+      }
+    }
+  }
+}
+
+void check_files(CLI::App& app) {
+  const Files& files = files_of(app.get_name());
+  std::vector<io::NamedFile> inputs, outputs;
+  const auto value_of = [&](const std::string& flag, std::vector<io::NamedFile>& into) {
+    CLI::Option* opt = app.get_option_no_throw(flag);
+    if (opt == nullptr || opt->count() == 0) return;
+    for (const auto& v : opt->results()) into.push_back({flag, v});
+  };
+  for (const auto& flag : files.inputs) value_of(flag, inputs);
+  for (CLI::Option* opt : app.get_options()) {
+    const std::string name = opt->get_name();
+    const bool listed = std::find(files.inputs.begin(), files.inputs.end(), name) != files.inputs.end() ||
+                        std::find(files.outputs.begin(), files.outputs.end(), name) != files.outputs.end();
+    if (!listed && checks_existing_file(opt)) value_of(name, inputs);
+  }
+  for (const auto& flag : files.outputs) {
+    CLI::Option* opt = app.get_option_no_throw(flag);
+    if (opt == nullptr) continue;
+    if (opt->count() > 0) {
+      value_of(flag, outputs);
+    } else if (!opt->get_default_str().empty()) {
+      outputs.push_back({flag, opt->get_default_str()});  // e.g. --out defaults to '-'
+    }
+  }
+  io::check_distinct_files(inputs, outputs);
 }
 
 Progress::Progress(std::string label, double total, bool quiet)

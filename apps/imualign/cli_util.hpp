@@ -23,8 +23,27 @@ void add_suspect_p_value_option(CLI::App* app, double& p_value);
 // when the result is suspect, 0 otherwise.
 int suspect_exit_code(const char* command, bool suspect);
 
-// Writes JSON to stdout (pretty, newline-terminated).
+// Writes JSON to stdout (pretty, newline-terminated); throws InputError when stdout
+// cannot be written (a full disk, a closed pipe).
 void print_json(const io::Json& j);
+
+// The files a subcommand names on its command line, by flag (issue 12, item 2). Every flag
+// that names a file read is an input (options checked with CLI::ExistingFile count as inputs
+// even when not listed); every flag that names a file written is an output ('-' = stdout).
+struct Files {
+  std::vector<std::string> inputs;
+  std::vector<std::string> outputs;
+};
+// The table of every subcommand (cli_util.cpp); an unknown command has no files.
+const Files& files_of(const std::string& command);
+// Throws std::logic_error when the table names a flag the subcommand lacks, or when a flag
+// that looks like an output (--out, --*-out, --kalibr) is not listed: run once at start-up
+// so that every command-line test catches a table that drifted from the flags.
+void verify_files_table(CLI::App& app);
+// Refuses (InputError) an output of the parsed subcommand that is one of its inputs or
+// another of its outputs, by device and inode through links; reads nothing. main() calls
+// it once, after parsing and before the command runs.
+void check_files(CLI::App& app);
 
 // A progress bar on stderr, drawn only when stderr is a terminal and not quiet.
 class Progress {

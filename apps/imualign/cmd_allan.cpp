@@ -266,6 +266,7 @@ int run_allan(const AllanFlags& f) {
   }
 
   // Outputs: the curve CSV to --out ('-' = stdout unless --json), JSON to stdout with --json.
+  if (f.json) (void)io::dump(j);  // refuses a non-finite number before any file is written
   std::optional<io::AtomicFile> kalibr_file;
   if (!f.kalibr.empty()) {
     if (!kal.gyroscope_noise_density && !kal.accelerometer_noise_density) {

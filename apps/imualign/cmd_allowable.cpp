@@ -53,7 +53,10 @@ int run_allowable(const AllowableFlags& f) {
     const std::string u = std::string("_") + maneuver_unit(maneuver);
     j["maneuver"] = {{"kind", rate ? "rate" : "angle"},
                      {"motion_global" + u, io::to_json(Eigen::Vector3d(maneuver.motion() * units::kDegPerRad))}};
-    j["error_limit" + u] = io::to_json(limit_file);
+    j["error_limit" + u] = io::Json::array();  // null = no limit (inf on the command line)
+    for (int i = 0; i < 3; ++i) {
+      j["error_limit" + u].push_back(std::isinf(limit_file(i)) ? io::Json(nullptr) : io::Json(limit_file(i)));
+    }
     io::Json cross = io::Json::object(), on = io::Json::object(), any = io::Json::object(), comb = io::Json::object();
     for (int i = 0; i < 3; ++i) {
       for (int k = 0; k < 3; ++k) {

@@ -1,16 +1,53 @@
 // imualign: command-line front end. Exit codes: 0 ok, 1 bad input or unsolvable data,
-// 2 usage error (unknown flag, missing argument).
+// 2 usage error (unknown flag, missing argument), 3 written but suspect. A failed write to
+// stdout (full disk, closed pipe) is exit 1 with a message; SIGINT, SIGTERM and SIGHUP remove
+// the temporary of an output being written (docs/trust.md).
+#include <signal.h>
+#include <unistd.h>
+
 #include <CLI/CLI.hpp>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <exception>
+#include <iostream>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "cli_util.hpp"
 #include "command.hpp"
 #include "imualign/core/errors.hpp"
+#include "imualign/io/atomic_file.hpp"
+
+namespace {
+
+// Flushes and closes stdout; a write that failed anywhere (ENOSPC, EPIPE) turns a success
+// into exit 1 with a message.
+int finish_stdout(const std::string& name, int code) {
+  std::cout.flush();
+  const bool cout_ok = !std::cout.fail();
+  const bool flushed = std::fflush(stdout) == 0 && std::ferror(stdout) == 0;
+  const int flush_errno = errno;
+  const bool closed = std::fclose(stdout) == 0;
+  const int close_errno = errno;
+  if (cout_ok && flushed && closed) return code;
+  const int e = !flushed ? flush_errno : close_errno;
+  std::fprintf(stderr, "imualign%s%s: error: standard output: write failed: %s\n", name.empty() ? "" : " ", name.c_str(),
+               e != 0 ? std::strerror(e) : "output error");
+  return code == 0 || code == 3 ? 1 : code;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
+  ::signal(SIGPIPE, SIG_IGN);  // a closed pipe is a write error (EPIPE), reported below
+  // Off a terminal, stdout is held in one buffer so that the final flush (checked in
+  // finish_stdout) is where a full disk shows, with its errno; big outputs ('-') are
+  // written, and checked, by io::AtomicFile as they go.
+  static char stdout_buffer[1 << 20];
+  if (::isatty(STDOUT_FILENO) == 0) std::setvbuf(stdout, stdout_buffer, _IOFBF, sizeof stdout_buffer);
+  imualign::io::install_signal_cleanup();
   CLI::App root{
       "imualign: alignment of MEMS IMUs (misalignment budget, rate-table calibration, correction, noise).\n"
       "Run 'imualign <command> --help' for a command's flags, units and an example."};
@@ -31,14 +68,15 @@ int main(int argc, char** argv) {
       imualign::cli::add_export(root),
       imualign::cli::add_allan(root),
   };
+  imualign::cli::verify_files_table(root);
   try {
     root.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
-    return root.exit(e);
+    return finish_stdout("", root.exit(e));
   } catch (const CLI::CallForAllHelp& e) {
-    return root.exit(e);
+    return finish_stdout("", root.exit(e));
   } catch (const CLI::CallForVersion& e) {
-    return root.exit(e);
+    return finish_stdout("", root.exit(e));
   } catch (const CLI::ParseError& e) {
     root.exit(e);
     return 2;
@@ -47,7 +85,8 @@ int main(int argc, char** argv) {
     if (!cmd.app->parsed()) continue;
     const std::string name = cmd.app->get_name();
     try {
-      return cmd.run();
+      imualign::cli::check_files(*cmd.app);
+      return finish_stdout(name, cmd.run());
     } catch (const imualign::InputError& e) {
       std::fprintf(stderr, "imualign %s: error: %s\n", name.c_str(), e.what());
     } catch (const imualign::GeometryError& e) {
@@ -57,6 +96,7 @@ int main(int argc, char** argv) {
     } catch (const std::exception& e) {
       std::fprintf(stderr, "imualign %s: error: %s\n", name.c_str(), e.what());
     }
+    std::fclose(stdout);
     return 1;
   }
   return 2;

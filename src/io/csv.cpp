@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <stdexcept>
 #include <string>
 
 #include "imualign/core/errors.hpp"
@@ -123,6 +124,11 @@ char* format_fixed(char* out, double v, int decimals) {
       "00010203040506070809101112131415161718192021222324252627282930313233343536373839"
       "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
       "8081828384858687888990919293949596979899";
+  if (!std::isfinite(v)) {
+    // The last guard of every CSV writer (issue 12, item 3): never write nan or inf.
+    throw std::invalid_argument(std::string("refusing to write a non-finite number (") + (std::isnan(v) ? "nan" : "inf") +
+                                ") to a CSV output: a result overflowed or is undefined");
+  }
   if (decimals < 0) decimals = 0;
   if (decimals > 12) decimals = 12;
   const double scaled = std::fabs(v) * kPow10[decimals];

@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 #include "imualign/core/errors.hpp"
 #include "imualign/io/atomic_file.hpp"
@@ -123,8 +125,18 @@ bool is_scalar_array(const Json& j) {
   return true;
 }
 
+// The last guard before any JSON is written (issue 12, item 3): a non-finite number would
+// come out as `null` (or not at all); refuse it with where it is instead.
+void check_finite_number(const Json& j, const std::string& where) {
+  if (j.is_number_float() && !std::isfinite(j.get<double>())) {
+    throw std::invalid_argument("refusing to write a non-finite number (" + std::string(std::isnan(j.get<double>()) ? "nan" : "inf") +
+                                ") at '" + (where.empty() ? std::string("/") : where) +
+                                "' of the JSON output: a result overflowed or is undefined; nothing was written");
+  }
+}
+
 // Pretty printer that keeps vectors and matrix rows on one line each.
-void dump_into(const Json& j, int indent, std::string& out) {
+void dump_into(const Json& j, int indent, std::string& out, const std::string& where) {
   const std::string pad(static_cast<std::size_t>(indent), ' ');
   const std::string pad_in(static_cast<std::size_t>(indent + 2), ' ');
   if (j.is_object()) {
@@ -136,7 +148,7 @@ void dump_into(const Json& j, int indent, std::string& out) {
     std::size_t i = 0;
     for (auto it = j.begin(); it != j.end(); ++it, ++i) {
       out += pad_in + Json(it.key()).dump() + ": ";
-      dump_into(it.value(), indent + 2, out);
+      dump_into(it.value(), indent + 2, out, where + "/" + it.key());
       out += i + 1 < j.size() ? ",\n" : "\n";
     }
     out += pad + "}";
@@ -144,18 +156,20 @@ void dump_into(const Json& j, int indent, std::string& out) {
     out += "[\n";
     for (std::size_t i = 0; i < j.size(); ++i) {
       out += pad_in;
-      dump_into(j[i], indent + 2, out);
+      dump_into(j[i], indent + 2, out, where + "/" + std::to_string(i));
       out += i + 1 < j.size() ? ",\n" : "\n";
     }
     out += pad + "]";
   } else if (j.is_array()) {
     out += "[";
     for (std::size_t i = 0; i < j.size(); ++i) {
+      check_finite_number(j[i], where + "/" + std::to_string(i));
       out += j[i].dump();
       if (i + 1 < j.size()) out += ", ";
     }
     out += "]";
   } else {
+    check_finite_number(j, where);
     out += j.dump();
   }
 }
@@ -164,7 +178,7 @@ void dump_into(const Json& j, int indent, std::string& out) {
 
 std::string dump(const Json& j) {
   std::string out;
-  dump_into(j, 0, out);
+  dump_into(j, 0, out, "");
   out += "\n";
   return out;
 }

@@ -1,6 +1,7 @@
 #include "imualign/noise/allan.hpp"
 
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
 
 #include "imualign/noise/deviation.hpp"
@@ -8,6 +9,11 @@
 #include "imualign/noise/noise_id.hpp"
 
 namespace imualign::noise {
+
+double allan_sample_limit(std::size_t samples) {
+  const double n = static_cast<double>(samples < 3 ? 3 : samples);
+  return 1e140 / (n * n * n);
+}
 
 AllanCurve allan(const PhaseSeries& phase, DataType type, const AllanOptions& o) {
   if (!(o.confidence > 0 && o.confidence < 1)) {
@@ -53,6 +59,12 @@ AllanCurve allan(const PhaseSeries& phase, DataType type, const AllanOptions& o)
       p.lo = ci.lo;
       p.hi = ci.hi;
     }
+    if (!std::isfinite(p.dev) || (o.intervals && (!std::isfinite(p.lo) || !std::isfinite(p.hi) || !std::isfinite(p.edf)))) {
+      std::ostringstream msg;
+      msg << name(o.estimator) << " at tau " << p.tau_s << " s is not finite (the sums overflowed or are undefined); "
+          << "refusing to report it: check the data for absurd samples";
+      throw std::invalid_argument(msg.str());
+    }
     c.points.push_back(p);
     if (o.progress) o.progress(0.9 + 0.1 * static_cast<double>(i + 1) / static_cast<double>(raw.size()));
   }
@@ -61,6 +73,16 @@ AllanCurve allan(const PhaseSeries& phase, DataType type, const AllanOptions& o)
 
 AllanCurve allan(std::span<const double> data, DataType type, double sample_rate_hz, const AllanOptions& o) {
   if (!(sample_rate_hz > 0) || !std::isfinite(sample_rate_hz)) throw std::invalid_argument("sample rate must be positive (Hz)");
+  const double limit = allan_sample_limit(data.size());
+  for (std::size_t i = 0; i < data.size(); ++i) {
+    if (!(std::fabs(data[i]) <= limit)) {
+      std::ostringstream msg;
+      msg << "sample " << i << " (" << data[i] << ") is " << (std::isfinite(data[i]) ? "too large for" : "not finite in")
+          << " the noise analysis: with " << data.size() << " samples |x| must stay below " << limit
+          << " (SI) or the Allan sums overflow";
+      throw std::invalid_argument(msg.str());
+    }
+  }
   const PhaseSeries phase = make_phase(data, type, 1.0 / sample_rate_hz, o.threads);
   return allan(phase, type, o);
 }

@@ -1,5 +1,7 @@
 #include "imualign/noise/channel_csv.hpp"
 
+#include "imualign/noise/allan.hpp"
+
 #include <sys/mman.h>
 
 #include <algorithm>
@@ -144,6 +146,10 @@ ChannelCsv read_channel_csv(const std::string& path, const ChannelCsvOptions& o)
   const std::size_t need = std::max<std::size_t>(t_col < 0 ? 0 : static_cast<std::size_t>(t_col), *std::max_element(cols.begin(), cols.end())) + 1;
   double t_first = 0, t_prev = 0, step_min = 0, step_max = 0;
   std::size_t line_min = 0, line_max = 0;
+  // The largest |sample| (SI) and where it is, to refuse one the Allan sums cannot hold.
+  double big_abs = 0;
+  std::size_t big_line = 0, big_col = 0, big_k = 0;
+  std::string big_text;
   while (reader.next(line)) {
     bytes += static_cast<double>(line.size() + 1);
     if (line.empty()) continue;
@@ -180,7 +186,15 @@ ChannelCsv read_channel_csv(const std::string& path, const ChannelCsvOptions& o)
     }
     for (std::size_t k = 0; k < cols.size(); ++k) {
       const std::size_t c = cols[k];
-      out.data[k].push_back(io::parse_finite(fields[c], path, ln, offsets[c] + 1, header[c]) * out.units[k].to_si);
+      const double v = io::parse_finite(fields[c], path, ln, offsets[c] + 1, header[c]) * out.units[k].to_si;
+      if (!(std::fabs(v) <= big_abs)) {
+        big_abs = std::fabs(v);
+        big_line = ln;
+        big_col = offsets[c] + 1;
+        big_k = k;
+        big_text = std::string(fields[c]);
+      }
+      out.data[k].push_back(v);
     }
     ++out.rows;
     if (out.rows == 1000 && bytes > 0) {
@@ -191,6 +205,12 @@ ChannelCsv read_channel_csv(const std::string& path, const ChannelCsvOptions& o)
     if (o.progress && (out.rows & 0xFFFF) == 0 && file_bytes > 0) o.progress(bytes / file_bytes);
   }
   if (out.rows < 3) throw InputError(path, 0, 0, "fewer than 3 data rows; an Allan analysis needs a long record");
+  if (const double limit = allan_sample_limit(out.rows); !(big_abs <= limit)) {
+    std::ostringstream msg;
+    msg << "column '" << out.columns[big_k] << "': sample " << big_text << " is too large for the noise analysis: with "
+        << out.rows << " rows |x| must stay below " << limit << " (SI) or the Allan sums overflow; expected a sensor reading";
+    throw InputError(path, big_line, big_col, msg.str());
+  }
   if (t_col >= 0) {
     const double mean_step = (t_prev - t_first) / static_cast<double>(out.rows - 1);
     const auto report = [&](double step, std::size_t ln) {

@@ -2,14 +2,22 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
 namespace imualign::noise {
 
 std::string kalibr_imu_yaml(const KalibrImu& imu, const std::string& comment) {
   std::string s;
   if (!comment.empty()) s += fmt::format("# {}\n", comment);
   s += fmt::format("rostopic: {}\n", imu.rostopic);
+  if (!std::isfinite(imu.update_rate_hz)) throw std::invalid_argument("Kalibr update_rate is not finite; refusing to write it");
   s += fmt::format("update_rate: {:.6g}  # Hz\n", imu.update_rate_hz);
   const auto line = [&](const char* key, const std::optional<double>& v, const char* unit) {
+    if (v && !std::isfinite(*v)) {
+      throw std::invalid_argument(std::string("Kalibr ") + key + " is not finite; refusing to write it");
+    }
     if (v) s += fmt::format("{}: {:.6e}  # {}\n", key, *v, unit);
   };
   line("accelerometer_noise_density", imu.accelerometer_noise_density, "m/s^2/sqrt(Hz)");

@@ -8,6 +8,7 @@
 // to be used with include/imualign/runtime/correct.hpp: corrected = A (raw - bias).
 // Floats are written with 9 significant digits, which round-trip every float exactly.
 #include <string>
+#include <string_view>
 
 #include "imualign/core/sensor_model.hpp"
 
@@ -21,7 +22,13 @@ struct CHeaderOptions {
   std::string source;                  // e.g. "cal.json (sha256 ...)", written in the comment
 };
 
-// Throws std::invalid_argument for a name that is not a C identifier, GeometryError for a
+// Text made safe inside a C comment: control characters, non-ASCII bytes, backslashes and
+// the second character of "*/", "/*" and "??" are written as \xNN, so no string (a path, a
+// method, a note) can end the comment, open a nested one or splice lines.
+std::string c_comment_text(std::string_view text);
+
+// Throws std::invalid_argument for a name that is not a C identifier or a number that is
+// not finite or beyond the range of float (nothing is written), GeometryError for a
 // singular M.
 std::string calibration_c_header(const TriadModel& model, const CHeaderOptions& options = {});
 

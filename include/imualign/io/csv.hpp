@@ -50,7 +50,8 @@ double parse_finite(std::string_view field, const std::string& file, std::size_t
 
 // Writes v with exactly `decimals` digits after the point (round half away from zero);
 // falls back to shortest round-trip form for magnitudes beyond 1e15 / 10^decimals.
-// Returns the end pointer. `out` must have 40 bytes free.
+// Returns the end pointer. `out` must have 40 bytes free. Throws std::invalid_argument on
+// a NaN or infinity: no CSV writer writes a non-finite number.
 char* format_fixed(char* out, double v, int decimals);
 
 }  // namespace imualign::io

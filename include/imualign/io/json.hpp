@@ -40,7 +40,8 @@ class JsonFields {
 Json to_json(const Eigen::Matrix3d& m);
 Json to_json(const Eigen::Vector3d& v);
 
-// Pretty JSON text with a final newline.
+// Pretty JSON text with a final newline. Throws std::invalid_argument (naming the JSON
+// pointer) on a NaN or infinity instead of writing it: no non-finite number is ever written.
 std::string dump(const Json& j);
 
 // Checks the "format" and "version" fields: format must equal `format`, version must be in

@@ -60,4 +60,11 @@ AllanCurve allan(std::span<const double> data, DataType type, double sample_rate
 // Same on a phase series built beforehand (make_phase), e.g. to run several estimators.
 AllanCurve allan(const PhaseSeries& phase, DataType type, const AllanOptions& options = {});
 
+// The largest |sample| (SI) a series of `samples` values may hold so that no Allan-family
+// sum can overflow: 1e140 / samples^3 (the sums of squared differences of prefix sums grow
+// as samples^5 x^2; docs/decisions.md). read_channel_csv refuses a larger sample with its
+// file, line and column; allan() on an array refuses it with its index; and allan() refuses
+// any deviation or bound that still comes out non-finite (issue 12, item 3).
+double allan_sample_limit(std::size_t samples);
+
 }  // namespace imualign::noise

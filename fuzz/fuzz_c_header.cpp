@@ -1,0 +1,97 @@
+// Fuzz target (issue 12, item 6): calibration file -> export --format c-header -> compile.
+// Every file the calibration reader accepts must give a header that the system C and C++
+// compilers accept with -Wall -Wextra -Werror -pedantic (-fsyntax-only), or be refused by
+// the exporter with std::invalid_argument / GeometryError (a number beyond float, a
+// singular M). The input's own bytes are also used as the "source" text of the header's
+// comment, so the comment escaping sees every byte sequence. Compilers: $IMUALIGN_FUZZ_CC
+// and $IMUALIGN_FUZZ_CXX, default cc and c++.
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <stdexcept>
+#include <string>
+
+#include "fuzz_input.hpp"
+#include "imualign/core/errors.hpp"
+#include "imualign/io/c_header.hpp"
+#include "imualign/io/calibration_file.hpp"
+
+extern char** environ;
+
+namespace {
+
+std::string scratch_dir() {
+  static std::string dir = [] {
+    char pattern[] = "/tmp/imualign_fuzz_c_header_XXXXXX";
+    const char* d = ::mkdtemp(pattern);
+    if (d == nullptr) __builtin_trap();
+    return std::string(d);
+  }();
+  return dir;
+}
+
+bool write_text(const std::string& path, const std::string& text) {
+  std::FILE* f = std::fopen(path.c_str(), "wb");
+  if (f == nullptr) return false;
+  const bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size();
+  return std::fclose(f) == 0 && ok;
+}
+
+// Runs the compiler on `source`; true when it exits 0. Its diagnostics go to stderr.
+bool compiles(const char* compiler, const char* language, const char* standard, const std::string& source) {
+  const char* argv[] = {compiler, "-Wall", "-Wextra", "-Werror", "-pedantic", standard, "-fsyntax-only",
+                        "-x", language, source.c_str(), nullptr};
+  pid_t pid = 0;
+  if (::posix_spawnp(&pid, compiler, nullptr, nullptr, const_cast<char* const*>(argv), environ) != 0) __builtin_trap();
+  int status = 0;
+  if (::waitpid(pid, &status, 0) != pid) __builtin_trap();
+  return WIFEXITED(status) && WEXITSTATUS(status) == 0;
+}
+
+const char* env_or(const char* name, const char* fallback) {
+  const char* v = std::getenv(name);
+  return v != nullptr && *v != '\0' ? v : fallback;
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  imualign::fuzz::MemFile in(data, size);
+  imualign::io::CalibrationFile cal;
+  try {
+    cal = imualign::io::read_calibration_file(in.path());
+  } catch (const imualign::InputError&) {
+    return 0;  // refused by the reader: nothing to export
+  }
+  imualign::io::CHeaderOptions o;
+  o.source = std::string(reinterpret_cast<const char*>(data), size < 512 ? size : 512) + " method " + cal.method;
+  std::string header;
+  try {
+    header = imualign::io::calibration_c_header(cal.model, o);
+  } catch (const std::invalid_argument&) {
+    return 0;  // refused with a message (a number beyond float)
+  } catch (const imualign::GeometryError&) {
+    return 0;  // singular M
+  }
+  const std::string dir = scratch_dir();
+  const std::string h = dir + "/imualign_gyro_calibration.h";
+  const std::string c = dir + "/user.c";
+  if (!write_text(h, header)) __builtin_trap();
+  // A user that includes the header and reads every symbol, as firmware would.
+  if (!write_text(c, "#include \"imualign_gyro_calibration.h\"\n"
+                     "float imualign_fuzz_use(void);\n"
+                     "float imualign_fuzz_use(void) { return imualign_gyro_A[0][0] + imualign_gyro_bias_dps[0]; }\n")) {
+    __builtin_trap();
+  }
+  const bool c_ok = compiles(env_or("IMUALIGN_FUZZ_CC", "cc"), "c", "-std=c99", c);
+  const bool cxx_ok = compiles(env_or("IMUALIGN_FUZZ_CXX", "c++"), "c++", "-std=c++17", c);
+  if (!c_ok || !cxx_ok) {
+    std::fprintf(stderr, "fuzz_c_header: the generated header does not compile (%s):\n%s\n", c_ok ? "C++" : "C", header.c_str());
+    __builtin_trap();
+  }
+  return 0;
+}
