@@ -68,7 +68,12 @@ int main(int argc, char** argv) {
       imualign::cli::add_export(root),
       imualign::cli::add_allan(root),
   };
-  imualign::cli::verify_files_table(root);
+  try {
+    imualign::cli::verify_files_table(root);
+  } catch (const std::logic_error& e) {
+    std::fprintf(stderr, "imualign: internal error: %s (apps/imualign/cli_util.cpp, files_of)\n", e.what());
+    return 70;
+  }
   try {
     root.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

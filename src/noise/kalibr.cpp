@@ -10,7 +10,15 @@ namespace imualign::noise {
 
 std::string kalibr_imu_yaml(const KalibrImu& imu, const std::string& comment) {
   std::string s;
-  if (!comment.empty()) s += fmt::format("# {}\n", comment);
+  if (!comment.empty()) {
+    // One comment line whatever the text (a path may hold a newline): control bytes as \xNN.
+    std::string line;
+    for (char ch : comment) {
+      const auto u = static_cast<unsigned char>(ch);
+      line += u < 0x20 || u == 0x7f ? fmt::format("\\x{:02x}", u) : std::string(1, ch);
+    }
+    s += fmt::format("# {}\n", line);
+  }
   s += fmt::format("rostopic: {}\n", imu.rostopic);
   if (!std::isfinite(imu.update_rate_hz)) throw std::invalid_argument("Kalibr update_rate is not finite; refusing to write it");
   s += fmt::format("update_rate: {:.6g}  # Hz\n", imu.update_rate_hz);

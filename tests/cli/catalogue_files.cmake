@@ -136,3 +136,14 @@ function(files_require_dev_null_check)
   endforeach()
 endfunction()
 cmake_language(DEFER CALL files_require_dev_null_check)
+
+# --- Item 3: 1.797e308 (the largest double) in an Allan input; item 6: the C header.
+files_case(allan_1_797e308 EXIT 1 COPY "${files_cat}/files_allan_1_797e308.csv=>log.csv" INPUTS log.csv
+  MUST_NOT_EXIST curve.csv ARGS allan --in log.csv --out curve.csv --kalibr k.yaml
+  STDERR_HAS "log.csv:102:11: column 'gyro_y_dps': sample 1.797e308 is too large for the noise analysis")
+files_case(export_bias_beyond_float EXIT 1 COPY "${files_cat}/files_cal_bias_beyond_float.json=>cal.json" INPUTS cal.json
+  MUST_NOT_EXIST out.h ARGS export --calibration cal.json --format c-header --out out.h
+  STDERR_HAS "C header: bias_dps[0] = 1.0000000000000001e+300 is outside the range of float (|x| <= 3.40282347e+38); refusing to write it")
+files_case(export_method_breaks_comment COPY "${files_cat}/files_cal_method_breaks_comment.json=>cal.json" INPUTS cal.json
+  MUST_EXIST out.h
+  SHELL "@EXE@ export --calibration cal.json --format c-header --out out.h && cc -Wall -Wextra -Werror -pedantic -fsyntax-only -x c out.h && c++ -Wall -Wextra -Werror -pedantic -fsyntax-only -x c++ out.h && grep -q 'least-squares \\*\\\\x2f int evil' out.h")
