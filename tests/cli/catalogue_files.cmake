@@ -147,3 +147,13 @@ files_case(export_bias_beyond_float EXIT 1 COPY "${files_cat}/files_cal_bias_bey
 files_case(export_method_breaks_comment COPY "${files_cat}/files_cal_method_breaks_comment.json=>cal.json" INPUTS cal.json
   MUST_EXIST out.h
   SHELL "@EXE@ export --calibration cal.json --format c-header --out out.h && cc -Wall -Wextra -Werror -pedantic -fsyntax-only -x c out.h && c++ -Wall -Wextra -Werror -pedantic -fsyntax-only -x c++ out.h && grep -q 'least-squares \\*\\\\x2f int evil' out.h")
+
+# --- 1.797e308 where the other writers could overflow: refused, or every number written is
+# finite (no inf, nan or null in the outputs).
+files_case(plan_huge_noise EXIT 1 ARGS plan --arw-deg-rthr 1.797e308 --schedule-out s.json MUST_NOT_EXIST s.json
+  STDERR_HAS "imualign plan: error: the Allan deviation never falls to the required")
+files_case(budget_huge_width COPY "${IMUALIGN_SOURCE}/examples/design/worked_case_1.toml=>case.toml" INPUTS case.toml
+  MUST_EXIST b.json
+  SHELL "sed 's/^package_width_mm = .*/package_width_mm = 1.797e308/' case.toml > big.toml && @EXE@ budget --input big.toml --out b.json --json > stdout.json && ! grep -qiE '(^|[ ,:[])-?(inf|nan|null)([ ,]|\\]|$)' b.json stdout.json")
+files_case(simulate_huge_bias COPY "${files_six}=>sched.json" INPUTS sched.json MUST_EXIST s.csv
+  SHELL "@EXE@ simulate --schedule sched.json --bias-dps 1.797e308,0,0 --out s.csv --truth t.json --quiet 2> err.txt && ! grep -qiE '(^|[ ,:[])-?(inf|nan|null)([ ,]|\\]|$)' s.csv t.json")
