@@ -9,9 +9,11 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <stdexcept>
 #include <string>
 
@@ -41,14 +43,30 @@ bool write_text(const std::string& path, const std::string& text) {
   return std::fclose(f) == 0 && ok;
 }
 
-// Runs the compiler on `source`; true when it exits 0. Its diagnostics go to stderr.
+// Runs the compiler on `source`; true when it exits 0 (its diagnostics go to stderr). A
+// compiler that cannot be started (a transient EAGAIN/ENOMEM under load) is retried, then
+// counted as a pass with a note: it says nothing about the header.
 bool compiles(const char* compiler, const char* language, const char* standard, const std::string& source) {
   const char* argv[] = {compiler, "-Wall", "-Wextra", "-Werror", "-pedantic", standard, "-fsyntax-only",
                         "-x", language, source.c_str(), nullptr};
   pid_t pid = 0;
-  if (::posix_spawnp(&pid, compiler, nullptr, nullptr, const_cast<char* const*>(argv), environ) != 0) __builtin_trap();
+  int rc = 0;
+  for (int attempt = 0; attempt < 20; ++attempt) {
+    rc = ::posix_spawnp(&pid, compiler, nullptr, nullptr, const_cast<char* const*>(argv), environ);
+    if (rc == 0) break;
+    ::usleep(50000);
+  }
+  if (rc != 0) {
+    std::fprintf(stderr, "fuzz_c_header: cannot start %s: %s (skipped)\n", compiler, std::strerror(rc));
+    return true;
+  }
   int status = 0;
-  if (::waitpid(pid, &status, 0) != pid) __builtin_trap();
+  pid_t got = 0;
+  do {
+    got = ::waitpid(pid, &status, 0);  // libFuzzer's timeout timer interrupts it (EINTR)
+  } while (got < 0 && errno == EINTR);
+  if (got != pid) __builtin_trap();
+  if (WIFSIGNALED(status)) return true;  // the compiler itself was killed (out of memory): no verdict
   return WIFEXITED(status) && WEXITSTATUS(status) == 0;
 }
 

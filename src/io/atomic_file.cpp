@@ -100,13 +100,18 @@ AtomicFile::AtomicFile(std::string path) : path_(std::move(path)) {
     return;
   }
   if (path_.empty()) throw InputError(path_, 0, 0, "cannot create output file: empty file name");
-  target_ = resolve_symlinks(path_);
   struct stat st {};
-  const bool exists = ::stat(target_.c_str(), &st) == 0;
+  const bool exists = ::stat(path_.c_str(), &st) == 0;  // through every link, as the kernel sees it
   if (exists && S_ISDIR(st.st_mode)) throw InputError(path_, 0, 0, "cannot write the output: it is a directory");
-  if (exists && !S_ISREG(st.st_mode)) {
+  target_ = resolve_symlinks(path_);
+  struct stat target_st {};
+  // A link the kernel resolves but whose text names no path (/proc/self/fd/1, /dev/stdout
+  // on a pipe) is written in place too.
+  const bool named = !exists || (::stat(target_.c_str(), &target_st) == 0 && target_st.st_dev == st.st_dev &&
+                                 target_st.st_ino == st.st_ino);
+  if (exists && (!S_ISREG(st.st_mode) || !named)) {
     // A device, FIFO or socket: write it in place; never replace it by a regular file.
-    const int fd = ::open(target_.c_str(), O_WRONLY | O_NOCTTY | O_CLOEXEC);
+    const int fd = ::open(path_.c_str(), O_WRONLY | O_NOCTTY | O_CLOEXEC | (S_ISREG(st.st_mode) ? O_TRUNC : 0));
     if (fd < 0) throw InputError(path_, 0, 0, "cannot open output file: " + errno_text());
     file_ = ::fdopen(fd, "wb");
     if (file_ == nullptr) {

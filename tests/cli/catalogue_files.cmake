@@ -157,3 +157,8 @@ files_case(budget_huge_width COPY "${IMUALIGN_SOURCE}/examples/design/worked_cas
   SHELL "sed 's/^package_width_mm = .*/package_width_mm = 1.797e308/' case.toml > big.toml && @EXE@ budget --input big.toml --out b.json --json > stdout.json && ! grep -qiE '(^|[ ,:[])-?(inf|nan|null)([ ,]|\\]|$)' b.json stdout.json")
 files_case(simulate_huge_bias COPY "${files_six}=>sched.json" INPUTS sched.json MUST_EXIST s.csv
   SHELL "@EXE@ simulate --schedule sched.json --bias-dps 1.797e308,0,0 --out s.csv --truth t.json --quiet 2> err.txt && ! grep -qiE '(^|[ ,:[])-?(inf|nan|null)([ ,]|\\]|$)' s.csv t.json")
+
+# --- A link the kernel resolves but whose text names no file (/proc/self/fd/1 on a pipe):
+# written in place.
+files_case(out_proc_self_fd_pipe COPY "${files_cat}/cal_identity.json=>cal.json" INPUTS cal.json MUST_EXIST got.h
+  SHELL "@EXE@ export --calibration cal.json --format c-header --out /proc/self/fd/1 | cat > got.h && grep -q CALIBRATION_H got.h")
