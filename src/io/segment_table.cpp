@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <sstream>
+#include <stdexcept>
 #include <string_view>
 
 #include "imualign/core/errors.hpp"
@@ -37,6 +38,7 @@ struct Row {
 };
 
 std::string fmt(double v, int decimals) {
+  if (!std::isfinite(v)) throw std::invalid_argument("refusing to write a non-finite number to the segment table");
   std::ostringstream s;
   s.setf(std::ios::fixed);
   s.precision(decimals);
@@ -48,7 +50,17 @@ std::string fmt(double v, int decimals) {
 
 std::string format_segment_table(const std::vector<calib::MotionSegment>& segments, const std::string& log_path) {
   std::ostringstream t;
-  t << "# imualign-segments v1 log=" << log_path
+  std::string shown_path;  // one comment line whatever the path holds (control bytes as \xNN)
+  for (char ch : log_path) {
+    const auto u = static_cast<unsigned char>(ch);
+    if (u < 0x20 || u == 0x7f) {
+      static const char* kHex = "0123456789abcdef";
+      shown_path += std::string("\\x") + kHex[u >> 4] + kHex[u & 15];
+    } else {
+      shown_path += ch;
+    }
+  }
+  t << "# imualign-segments v1 log=" << shown_path
     << " (edit kind/label/reference_*: reference axis in the reference frame, reference angle in deg)\n";
   t << kSegmentTableHeader << '\n';
   for (std::size_t k = 0; k < segments.size(); ++k) {

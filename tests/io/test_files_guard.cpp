@@ -17,6 +17,7 @@
 #include "imualign/io/c_header.hpp"
 #include "imualign/io/csv.hpp"
 #include "imualign/io/json.hpp"
+#include "imualign/io/segment_table.hpp"
 #include "temp_dir.hpp"
 
 using namespace imualign;
@@ -160,4 +161,10 @@ TEST(FilesGuard, CHeaderRefusesNumbersBeyondFloat) {
   const std::string h = io::calibration_c_header(m, o);
   EXPECT_EQ(h.find("evil */"), std::string::npos);
   EXPECT_NE(h.find("evil *\\x2f #error x\\x0a"), std::string::npos) << h;
+}
+
+TEST(FilesGuard, SegmentTableKeepsTheLogPathOnItsCommentLine) {
+  const std::string t = io::format_segment_table({}, "a\nt_s,evil");
+  EXPECT_EQ(t.find("\nt_s,evil"), std::string::npos) << t;
+  EXPECT_NE(t.find("log=a\\x0at_s,evil"), std::string::npos) << t;
 }
