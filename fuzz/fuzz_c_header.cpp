@@ -26,12 +26,21 @@ extern char** environ;
 
 namespace {
 
+char g_dir[64];
+
+void remove_scratch() {
+  const std::string d = g_dir;
+  ::unlink((d + "/imualign_gyro_calibration.h").c_str());
+  ::unlink((d + "/user.c").c_str());
+  ::rmdir(d.c_str());
+}
+
 std::string scratch_dir() {
   static std::string dir = [] {
-    char pattern[] = "/tmp/imualign_fuzz_c_header_XXXXXX";
-    const char* d = ::mkdtemp(pattern);
-    if (d == nullptr) __builtin_trap();
-    return std::string(d);
+    std::snprintf(g_dir, sizeof g_dir, "/tmp/imualign_fuzz_c_header_XXXXXX");
+    if (::mkdtemp(g_dir) == nullptr) __builtin_trap();
+    std::atexit(remove_scratch);
+    return std::string(g_dir);
   }();
   return dir;
 }
