@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cmath>
 #include <cstring>
 #include <map>
 #include <sstream>
@@ -31,9 +32,10 @@ int suspect_exit_code(const char* command, bool suspect) {
   return 3;
 }
 
-std::vector<double> parse_numbers(const std::string& text, const std::string& flag, std::size_t count) {
+std::vector<double> parse_numbers(const std::string& text, const std::string& flag, std::size_t count, bool allow_inf) {
   std::vector<double> values;
   bool ok = true;
+  bool finite = true;
   std::stringstream ss(text);
   std::string item;
   while (std::getline(ss, item, ',')) {
@@ -41,6 +43,7 @@ std::vector<double> parse_numbers(const std::string& text, const std::string& fl
       std::size_t used = 0;
       values.push_back(std::stod(item, &used));
       ok = ok && used == item.size();
+      finite = finite && !std::isnan(values.back()) && (allow_inf || std::isfinite(values.back()));
     } catch (const std::exception&) {
       ok = false;
     }
@@ -56,11 +59,15 @@ std::vector<double> parse_numbers(const std::string& text, const std::string& fl
     msg << "; found '" << text << "'";
     throw std::invalid_argument(msg.str());
   }
+  if (!finite) {
+    throw std::invalid_argument(flag + ": expected " + (allow_inf ? "numbers or inf" : "finite numbers") + "; found '" +
+                                text + "'");
+  }
   return values;
 }
 
-Eigen::Vector3d parse_vector3(const std::string& text, const std::string& flag) {
-  const std::vector<double> v = parse_numbers(text, flag, 3);
+Eigen::Vector3d parse_vector3(const std::string& text, const std::string& flag, bool allow_inf) {
+  const std::vector<double> v = parse_numbers(text, flag, 3, allow_inf);
   return {v[0], v[1], v[2]};
 }
 

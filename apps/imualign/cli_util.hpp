@@ -12,10 +12,12 @@
 
 namespace imualign::cli {
 
-// Parses "a,b,c" into a 3-vector; throws std::invalid_argument naming the flag.
-Eigen::Vector3d parse_vector3(const std::string& text, const std::string& flag);
+// Parses "a,b,c" into a 3-vector; throws std::invalid_argument naming the flag. NaN is
+// always refused, infinity unless allow_inf (a limit where inf means "none").
+Eigen::Vector3d parse_vector3(const std::string& text, const std::string& flag, bool allow_inf = false);
 // Parses exactly `count` comma-separated numbers; throws std::invalid_argument naming the flag.
-std::vector<double> parse_numbers(const std::string& text, const std::string& flag, std::size_t count);
+std::vector<double> parse_numbers(const std::string& text, const std::string& flag, std::size_t count,
+                                  bool allow_inf = false);
 
 // --suspect-p-value (threshold of the residual check, docs/trust.md), shared by the calibrations.
 void add_suspect_p_value_option(CLI::App* app, double& p_value);

@@ -42,8 +42,8 @@ int run_allowable(const AllowableFlags& f) {
                                 limit_flag + " (one number for all axes, or x,y,z; inf = no limit)");
   }
   const Eigen::Vector3d limit_file = limit_text.find(',') == std::string::npos
-                                         ? Eigen::Vector3d::Constant(parse_numbers(limit_text, limit_flag, 1)[0])
-                                         : parse_vector3(limit_text, limit_flag);
+                                         ? Eigen::Vector3d::Constant(parse_numbers(limit_text, limit_flag, 1, true)[0])
+                                         : parse_vector3(limit_text, limit_flag, true);
   const design::Allowable a = design::allowable_misalignment(maneuver, limit_file * units::kRadPerDeg);
   const char* names[3] = {"x", "y", "z"};
   if (f.json) {

@@ -162,3 +162,12 @@ files_case(simulate_huge_bias COPY "${files_six}=>sched.json" INPUTS sched.json 
 # written in place.
 files_case(out_proc_self_fd_pipe COPY "${files_cat}/cal_identity.json=>cal.json" INPUTS cal.json MUST_EXIST got.h
   SHELL "@EXE@ export --calibration cal.json --format c-header --out /proc/self/fd/1 | cat > got.h && grep -q CALIBRATION_H got.h")
+
+# --- Non-finite numbers on the command line are refused before they reach a writer (inf is
+# accepted only where it means "no limit": allowable --error-limit-*).
+files_case(simulate_nan_bias EXIT 1 ARGS simulate --schedule ${files_six} --bias-dps nan,0,0 --out s.csv --quiet
+  MUST_NOT_EXIST s.csv STDERR_HAS "imualign simulate: error: --bias-dps: expected finite numbers; found 'nan,0,0'")
+files_case(simulate_inf_vibration EXIT 1 ARGS simulate --schedule ${files_six} --vibration-dps 0,inf,0 --out s.csv --quiet
+  MUST_NOT_EXIST s.csv STDERR_HAS "--vibration-dps: expected finite numbers; found '0,inf,0'")
+files_case(impact_inf_matrix EXIT 1 ARGS impact --rate-dps 0,0,30 --sensitivity-matrix 1,0,0,0,1,0,0,0,inf --json
+  STDERR_HAS "--sensitivity-matrix: expected finite numbers; found '1,0,0,0,1,0,0,0,inf'")
