@@ -171,3 +171,8 @@ files_case(simulate_inf_vibration EXIT 1 ARGS simulate --schedule ${files_six} -
   MUST_NOT_EXIST s.csv STDERR_HAS "--vibration-dps: expected finite numbers; found '0,inf,0'")
 files_case(impact_inf_matrix EXIT 1 ARGS impact --rate-dps 0,0,30 --sensitivity-matrix 1,0,0,0,1,0,0,0,inf --json
   STDERR_HAS "--sensitivity-matrix: expected finite numbers; found '1,0,0,0,1,0,0,0,inf'")
+files_case(accel_nan_gravity EXIT 1 ARGS calibrate-accel --log ${files_cat}/imu_tiny.csv --gravity-m-s2 nan
+  STDERR_HAS "imualign calibrate-accel: error: --gravity-m-s2: expected a finite number, found 'nan'")
+files_case(allan_overflowing_flag EXIT 1 COPY "${files_cat}/log_one_row.csv=>log.csv" INPUTS log.csv MUST_NOT_EXIST c.csv
+  ARGS allan --in log.csv --fit-max-tau-s 1e999 --out c.csv
+  STDERR_HAS "imualign allan: error: --fit-max-tau-s: expected a finite number, found '1e999'")
