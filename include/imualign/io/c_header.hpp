@@ -17,6 +17,7 @@
 // passes it through). Every number is the shortest text that reads back exactly (a double:
 // at most 17 significant digits; a float: at most 9).
 #include <string>
+#include <string_view>
 
 #include "imualign/core/estimate.hpp"
 #include "imualign/core/sensor_model.hpp"

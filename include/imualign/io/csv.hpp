@@ -55,7 +55,8 @@ long long parse_integer_field(std::string_view field, const std::string& file, s
 
 // Writes v with exactly `decimals` digits after the point (round half away from zero);
 // falls back to shortest round-trip form for magnitudes beyond 1e15 / 10^decimals.
-// Returns the end pointer. `out` must have 40 bytes free.
+// Returns the end pointer. `out` must have 40 bytes free. Throws std::invalid_argument on
+// a NaN or infinity: no CSV writer writes a non-finite number.
 char* format_fixed(char* out, double v, int decimals);
 
 }  // namespace imualign::io
