@@ -190,13 +190,21 @@ void bind_edf_and_id(py::module_& m) {
       .def(py::init<>())
       .def_readonly("lo", &Interval::lo)
       .def_readonly("hi", &Interval::hi);
+  m.attr("ONE_SIGMA_CONFIDENCE") = kOneSigmaConfidence;
+  m.def("chi2_quantile_stable32", &chi2_quantile_stable32, py::arg("p"), py::arg("dof"),
+        "chi2_quantile as Stable32 computes it: exact up to 100 dof, Wilson-Hilferty (A&S 26.4.17) above");
+  py::enum_<Chi2Method>(m, "Chi2Method", "How confidence_interval inverts the chi-squared CDF")
+      .value("stable32", Chi2Method::kStable32, "as Stable32 (exact up to 100 dof, Wilson-Hilferty above)")
+      .value("exact", Chi2Method::kExact, "exact at every dof");
   m.def("confidence_interval", &confidence_interval, py::arg("dev"), py::arg("edf"), py::arg("confidence"),
-        "Chi-squared interval (SP1065 eq. 45) at two-sided confidence 0 < c < 1 (0.683 = 1 sigma)");
+        py::arg("method") = Chi2Method::kStable32,
+        "Chi-squared interval (SP1065 eq. 45) at two-sided confidence 0 < c < 1 "
+        "(ONE_SIGMA_CONFIDENCE = erf(1/sqrt(2)) = 0.6826894921 = 1 sigma)");
 
   py::class_<NoiseId>(m, "NoiseId", "Dominant power-law noise type at one tau (Stable32's method)")
       .def_readonly("alpha", &NoiseId::alpha, "rounded noise type")
       .def_readonly("alpha_estimate", &NoiseId::alpha_estimate, "lag-1 estimate before rounding (NaN for B1)")
-      .def_readonly("method", &NoiseId::method, "'acf' or 'b1'");
+      .def_readonly("method", &NoiseId::method, "'acf', 'b1', 'carried' (previous tau's type) or 'default'");
   m.def(
       "identify_noise",
       [](const PhaseSeries& p, DataType type, Estimator e, long long mm) {
@@ -204,7 +212,17 @@ void bind_edf_and_id(py::module_& m) {
         return identify_noise(p, type, e, mm);
       },
       py::arg("phase"), py::arg("data_type"), py::arg("estimator"), py::arg("m"),
-      "Lag-1 autocorrelation (>= 30 points at tau) or B1 ratio noise identification at averaging factor m");
+      "Lag-1 autocorrelation (>= 30 averages at tau) or B1 ratio noise identification at averaging factor m "
+      "(with too few averages: alpha 0, method 'default'; identify_noise_curve carries the previous tau forward)");
+  m.def(
+      "identify_noise_curve",
+      [](const PhaseSeries& p, DataType type, Estimator e, const std::vector<long long>& ms) {
+        py::gil_scoped_release release;
+        return identify_noise(p, type, e, std::span<const long long>(ms));
+      },
+      py::arg("phase"), py::arg("data_type"), py::arg("estimator"), py::arg("ms"),
+      "Noise identification along a curve of averaging factors ms, each carrying its predecessor forward "
+      "where too few averages remain (as Stable32)");
 }
 
 void bind_allan(py::module_& m) {
@@ -223,11 +241,11 @@ void bind_allan(py::module_& m) {
              return o;
            }),
            py::kw_only(), py::arg("estimator") = Estimator::kOadev, py::arg("taus") = "octave",
-           py::arg("confidence") = 0.683, py::arg("alpha") = std::nullopt, py::arg("intervals") = true,
+           py::arg("confidence") = kOneSigmaConfidence, py::arg("alpha") = std::nullopt, py::arg("intervals") = true,
            py::arg("totdev_bias_correction") = false, py::arg("threads") = 1)
       .def_readwrite("estimator", &AllanOptions::estimator)
       .def_readwrite("taus", &AllanOptions::taus, "TauGrid (or a str such as '10/decade'); default octave")
-      .def_readwrite("confidence", &AllanOptions::confidence, "two-sided confidence of lo/hi (0.683 = 1 sigma)")
+      .def_readwrite("confidence", &AllanOptions::confidence, "two-sided confidence of lo/hi (default erf(1/sqrt(2)) = 0.6826894921, 1 sigma)")
       .def_readwrite("alpha", &AllanOptions::alpha, "fixed noise type for every tau, None: identified per tau")
       .def_readwrite("intervals", &AllanOptions::intervals, "False: no noise identification and no bounds (lo = hi = 0)")
       .def_readwrite("totdev_bias_correction", &AllanOptions::totdev_bias_correction, "TOTDEV: divide by totvar_bias")
@@ -244,7 +262,7 @@ void bind_allan(py::module_& m) {
       .def_readonly("hi", &AllanPoint::hi, "upper bound (0 when not computed)")
       .def_readonly("alpha", &AllanPoint::alpha, "noise type used for the bounds")
       .def_readonly("edf", &AllanPoint::edf, "equivalent degrees of freedom (0 when not computed)")
-      .def_readonly("noise_id", &AllanPoint::noise_id, "'acf', 'b1', 'fixed' or '' (no intervals)");
+      .def_readonly("noise_id", &AllanPoint::noise_id, "'acf', 'b1', 'carried', 'default', 'fixed' or '' (no intervals)");
   py::class_<AllanCurve>(m, "AllanCurve",
                          "Deviation curve; points plus (N,) array views of their columns (tau_s, dev, lo, hi, m, n, alpha, edf)")
       .def(py::init<>())

@@ -35,7 +35,7 @@ struct AllanFlags {
   double time_tolerance = 0.05;
   std::string estimator = "oadev";
   std::string taus = "10/decade";
-  double confidence = 0.683;
+  double confidence = noise::kOneSigmaConfidence;
   std::string alpha = "auto";
   bool no_intervals = false;
   bool totdev_bias = false;
@@ -135,6 +135,10 @@ int run_allan(const AllanFlags& f) {
   std::fprintf(stderr, "allan: %s: %zu rows at %.6g Hz (%.3f h), %zu channel(s), %s\n", f.in.c_str(), csv.rows,
                csv.sample_rate_hz, static_cast<double>(csv.rows) / csv.sample_rate_hz / 3600.0, csv.columns.size(),
                std::string(noise::name(est)).c_str());
+  if (!f.no_intervals) {
+    std::fprintf(stderr, "allan: bounds at two-sided confidence %.10g%s\n", f.confidence,
+                 f.confidence == noise::kOneSigmaConfidence ? " (1 sigma, erf(1/sqrt(2)); Stable32's 0.683)" : "");
+  }
 
   Progress bar("allan", static_cast<double>(csv.columns.size()), f.quiet);
   std::vector<ChannelResult> results;
@@ -187,6 +191,10 @@ int run_allan(const AllanFlags& f) {
   j["sample_rate_hz"] = csv.sample_rate_hz;
   j["samples"] = csv.rows;
   j["confidence"] = f.confidence;
+  j["confidence_note"] = f.confidence == noise::kOneSigmaConfidence
+                             ? "two-sided one sigma, erf(1/sqrt(2)) = 0.6826894921 (Stable32's 0.683)"
+                             : "two-sided, as given by --confidence";
+  j["chi2_quantiles"] = "Stable32: exact up to 100 dof, Wilson-Hilferty (Abramowitz-Stegun 26.4.17) above";
   j["units"] = f.si ? "SI" : "display (deg/h, deg/sqrt(h), mg, m/s/sqrt(h))";
   j["channels"] = io::Json::array();
   noise::KalibrImu kal;
@@ -314,7 +322,7 @@ Subcommand add_allan(CLI::App& root) {
       ->capture_default_str()->check(CLI::PositiveNumber);
   app->add_option("--estimator", f->estimator, "adev, oadev, mdev, hdev, ohdev, tdev or totdev")->capture_default_str();
   app->add_option("--taus", f->taus, "Tau grid: octave, decade, all, N/decade or a list of taus in s")->capture_default_str();
-  app->add_option("--confidence", f->confidence, "Two-sided confidence of the bounds (0.683 = 1 sigma)")->capture_default_str();
+  app->add_option("--confidence", f->confidence, "Two-sided confidence of the bounds (default erf(1/sqrt(2)) = 0.6826894921, 1 sigma)")->capture_default_str();
   app->add_option("--alpha", f->alpha, "Noise type for the bounds: auto (identified per tau) or -4..2")->capture_default_str();
   app->add_flag("--no-intervals", f->no_intervals, "Skip noise identification and confidence bounds");
   app->add_flag("--totdev-bias", f->totdev_bias, "Correct TOTDEV for its flicker/random-walk bias (as Stable32)");

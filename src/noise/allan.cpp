@@ -1,6 +1,7 @@
 #include "imualign/noise/allan.hpp"
 
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 
 #include "imualign/noise/deviation.hpp"
@@ -11,7 +12,7 @@ namespace imualign::noise {
 
 AllanCurve allan(const PhaseSeries& phase, DataType type, const AllanOptions& o) {
   if (!(o.confidence > 0 && o.confidence < 1)) {
-    throw std::invalid_argument("confidence must be between 0 and 1 (e.g. 0.683 for 1 sigma, 0.95)");
+    throw std::invalid_argument("confidence must be between 0 and 1 (e.g. 0.6826894921 for 1 sigma, 0.95)");
   }
   if (o.alpha && (*o.alpha < 2 - 2 * difference_order(o.estimator) || *o.alpha > 2)) {
     throw std::invalid_argument("alpha must be an integer from " + std::to_string(2 - 2 * difference_order(o.estimator)) +
@@ -30,6 +31,7 @@ AllanCurve allan(const PhaseSeries& phase, DataType type, const AllanOptions& o)
   if (o.progress) d.progress = [&](double f) { o.progress(0.9 * f); };
   const auto raw = compute_deviations(phase, o.estimator, ms, d);
   c.points.reserve(raw.size());
+  std::optional<NoiseId> last;  // carried forward where too few averages remain (Stable32)
   for (std::size_t i = 0; i < raw.size(); ++i) {
     AllanPoint p;
     p.tau_s = raw[i].tau_s;
@@ -41,7 +43,8 @@ AllanCurve allan(const PhaseSeries& phase, DataType type, const AllanOptions& o)
         p.alpha = *o.alpha;
         p.noise_id = "fixed";
       } else {
-        const NoiseId id = identify_noise(phase, type, o.estimator, p.m);
+        const NoiseId id = identify_noise(phase, type, o.estimator, p.m, last ? &*last : nullptr);
+        last = id;
         p.alpha = id.alpha;
         p.noise_id = id.method;
       }

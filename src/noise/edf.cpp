@@ -178,10 +178,27 @@ double chi2_quantile(double p, double dof) {
   return 0.5 * (lo + hi);
 }
 
-Interval confidence_interval(double dev, double edf, double confidence) {
-  if (!(confidence > 0 && confidence < 1)) throw std::invalid_argument("confidence must be between 0 and 1 (e.g. 0.683)");
+double chi2_quantile_stable32(double p, double dof) {
+  if (!(p > 0 && p < 1) || !(dof > 0)) throw std::invalid_argument("chi2_quantile: need 0 < p < 1 and dof > 0");
+  if (dof <= kStable32ExactChi2MaxDof) return chi2_quantile(p, dof);
+  // Normal deviate x_p with upper tail q (Abramowitz and Stegun 26.2.22), with the a1
+  // coefficient as Stable32 has it (0.27601; the handbook prints 0.27061).
+  const double q = p < 0.5 ? p : 1 - p;
+  const double t = std::sqrt(std::log(1 / (q * q)));
+  const double x = t - (2.30753 + 0.27601 * t) / (1 + 0.99229 * t + 0.04481 * t * t);
+  const double xp = p > 0.5 ? x : -x;
+  // Wilson-Hilferty (A&S 26.4.17).
+  const double h = 2 / (9 * dof);
+  return dof * std::pow(1 - h + xp * std::sqrt(h), 3);
+}
+
+Interval confidence_interval(double dev, double edf, double confidence, Chi2Method method) {
+  if (!(confidence > 0 && confidence < 1)) {
+    throw std::invalid_argument("confidence must be between 0 and 1 (e.g. 0.6826894921 for 1 sigma)");
+  }
   const double tail = (1 - confidence) / 2;
-  return {dev * std::sqrt(edf / chi2_quantile(1 - tail, edf)), dev * std::sqrt(edf / chi2_quantile(tail, edf))};
+  auto q = [&](double p) { return method == Chi2Method::kStable32 ? chi2_quantile_stable32(p, edf) : chi2_quantile(p, edf); };
+  return {dev * std::sqrt(edf / q(1 - tail)), dev * std::sqrt(edf / q(tail))};
 }
 
 }  // namespace imualign::noise

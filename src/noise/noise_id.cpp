@@ -59,17 +59,26 @@ double b1_expected(double n, int mu) {
 }
 
 constexpr long long kMinB1Averages = 8;
+constexpr long long kMinAcfAverages = 30;
+constexpr long long kMinB1AveragesUnoverlapped = 10;
+
+long long min_b1_averages(Estimator e) {
+  return is_overlapping(e) ? kMinB1Averages : kMinB1AveragesUnoverlapped;
+}
 
 int min_alpha(Estimator e) { return 2 - 2 * difference_order(e); }  // alpha + 2d > 1
 
 }  // namespace
 
-NoiseId identify_noise(const PhaseSeries& phase, DataType type, Estimator e, long long m) {
+NoiseId identify_noise(const PhaseSeries& phase, DataType type, Estimator e, long long m, const NoiseId* previous) {
   const long long np = phase.size;
   const TauSeries z = tau_series(phase, type, m);
   if (z.count < 2) throw std::invalid_argument("noise identification needs at least 2 rate averages at this tau");
+  // Number of rate averages at tau: (N - 1) / m for either data type (30 decimated phase
+  // points are 29 averages, as Stable32 counts them).
+  const long long averages = (np - 1) / m;
   NoiseId id;
-  if (z.count >= 30) {
+  if (averages >= kMinAcfAverages) {
     const int dmax = difference_order(e);
     for (int d = 0;; ++d) {
       const double r1 = lag1_acf(z, d);
@@ -82,12 +91,12 @@ NoiseId identify_noise(const PhaseSeries& phase, DataType type, Estimator e, lon
       }
     }
     id.method = "acf";
-  } else if ((np - 1) / m < kMinB1Averages) {
-    // Too few averages for B1 to tell the noise types apart: white rate noise, which is what
-    // Stable32 reports on every such row of its PHASE.DAT and OCXO tables.
-    id.alpha = 0;
+  } else if (averages < min_b1_averages(e)) {
+    // Too few averages for B1 to tell the noise types apart: Stable32 carries the noise type
+    // identified at the previous tau forward; white rate noise when there is none.
+    id.alpha = previous ? previous->alpha : 0;
     id.alpha_estimate = std::numeric_limits<double>::quiet_NaN();
-    id.method = "default";
+    id.method = previous ? "carried" : "default";
   } else {
     // Standard variance over (non-overlapping) Allan variance of the rate averages at tau.
     const TauSeries y = tau_series(phase, DataType::kRate, m);
@@ -116,9 +125,11 @@ NoiseId identify_noise(const PhaseSeries& phase, DataType type, Estimator e, lon
       }
     }
     id.alpha = mu == -2 ? 2 : -mu - 1;
-    if (mu == -2 && is_modified(e)) {
-      // R(n) = MVAR / AVAR: 1/m for white phase, 3.37 / (1.04 + 3 ln(pi m)) for flicker phase
-      // (NIST TN1337 table 2, measurement bandwidth 1/(2 tau0)).
+    if (mu == -2) {
+      // B1 cannot tell white from flicker phase; Stable32 decides with R(n) = MVAR / AVAR
+      // for every estimator: 1/m for white phase, 3.37 / (1.04 + 3 ln(pi m)) for flicker
+      // phase (NIST TN1337 table 2, measurement bandwidth 1/(2 tau0)), boundary at their
+      // geometric mean.
       const std::vector<long long> one = {m};
       const double mdev = compute_deviations(phase, Estimator::kMdev, one)[0].dev;
       const double adev = compute_deviations(phase, Estimator::kAdev, one)[0].dev;
@@ -132,6 +143,13 @@ NoiseId identify_noise(const PhaseSeries& phase, DataType type, Estimator e, lon
   }
   id.alpha = std::clamp(id.alpha, min_alpha(e), 2);
   return id;
+}
+
+std::vector<NoiseId> identify_noise(const PhaseSeries& phase, DataType type, Estimator e, std::span<const long long> ms) {
+  std::vector<NoiseId> out;
+  out.reserve(ms.size());
+  for (const long long m : ms) out.push_back(identify_noise(phase, type, e, m, out.empty() ? nullptr : &out.back()));
+  return out;
 }
 
 }  // namespace imualign::noise

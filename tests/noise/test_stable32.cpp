@@ -90,26 +90,50 @@ void expect_rows(const Dataset& d, const std::vector<Table>& tables, double dev_
 }
 
 // Bounds with Stable32's alpha, compared as bound/deviation so that the comparison tests the
-// EDF and chi-squared part alone (see the OCXO note below).
-void expect_bounds(const Dataset& d, const std::vector<Table>& tables, int& rows_total, int& alpha_equal) {
+// EDF and chi-squared part alone (see the OCXO note below). Returns the largest relative
+// error of either bound over the rows that print bounds; counts those rows.
+double max_bound_error(const Dataset& d, const std::vector<Table>& tables, Chi2Method method, int& rows_total) {
+  double worst = 0;
   for (const auto& t : tables) {
     const auto rows = noise_test::read_stable32(t.file);
     for (const auto& r : rows) {
       if (r.lo <= 0 || r.hi <= 0) continue;
       const double edf = equivalent_dof(t.e, {r.alpha, r.m, d.phase.size});
-      const Interval ci = confidence_interval(1.0, edf, 0.683);
-      EXPECT_NEAR(ci.lo / (r.lo / r.dev), 1.0, 1e-3) << t.file << " m=" << r.m << " alpha=" << r.alpha << " edf=" << edf;
-      EXPECT_NEAR(ci.hi / (r.hi / r.dev), 1.0, 1e-3) << t.file << " m=" << r.m << " alpha=" << r.alpha << " edf=" << edf;
-      const NoiseId id = identify_noise(d.phase, d.type, t.e, r.m);
-      ++rows_total;
-      if (id.alpha == r.alpha) {
-        ++alpha_equal;
-      } else {
-        std::printf("  noise id differs: %s m=%lld Stable32 %d, ours %d (%s)\n", t.file.c_str(), r.m, r.alpha, id.alpha,
-                    std::string(id.method).c_str());
+      const Interval ci = confidence_interval(1.0, edf, kOneSigmaConfidence, method);
+      const double el = std::fabs(ci.lo / (r.lo / r.dev) - 1), eh = std::fabs(ci.hi / (r.hi / r.dev) - 1);
+      if (method == Chi2Method::kStable32) {
+        EXPECT_LT(el, 3e-4) << t.file << " m=" << r.m << " alpha=" << r.alpha << " edf=" << edf;
+        EXPECT_LT(eh, 3e-4) << t.file << " m=" << r.m << " alpha=" << r.alpha << " edf=" << edf;
       }
+      worst = std::max({worst, el, eh});
+      ++rows_total;
     }
   }
+  return worst;
+}
+
+// Noise type along each table's own tau sequence (the carry-forward depends on it); returns
+// the agreement of the table's noise-type column, prints it and the rows that differ.
+double noise_agreement(const Dataset& d, const Table& t, int& rows) {
+  const auto table = noise_test::read_stable32(t.file);
+  std::vector<long long> ms;
+  for (const auto& r : table) ms.push_back(r.m);
+  const auto ids = identify_noise(d.phase, d.type, t.e, ms);
+  int equal = 0;
+  std::string differ;
+  for (std::size_t i = 0; i < table.size(); ++i) {
+    if (ids[i].alpha == table[i].alpha) {
+      ++equal;
+    } else {
+      char b[96];
+      std::snprintf(b, sizeof b, " m=%lld:%d/%d(%s)", table[i].m, table[i].alpha, ids[i].alpha, std::string(ids[i].method).c_str());
+      differ += b;
+    }
+  }
+  rows = static_cast<int>(table.size());
+  std::printf("  noise type %-45s %3d of %3d equal%s%s\n", t.file.c_str(), equal, rows, differ.empty() ? "" : "; Stable32/ours:",
+              differ.substr(0, 400).c_str());
+  return rows > 0 ? static_cast<double>(equal) / rows : 0.0;
 }
 
 }  // namespace
@@ -159,26 +183,87 @@ TEST(Stable32, Totdev_bias_correction_in_the_automatic_curve) {
   }
 }
 
-TEST(Stable32, Confidence_bounds_and_noise_type_on_octave_rows) {
+// Every row of the tables that print bounds (PHASE.DAT and OCXO octave runs, 7 estimators
+// each): with Stable32's noise type, the bounds at erf(1/sqrt(2)) with Stable32's chi-squared
+// quantiles are within 3e-4 of the printed ones. The exact quantiles (or the literal 0.683)
+// miss by up to 4e-4 (5.6e-4) on the rows with EDF above 100, which this also checks.
+TEST(Stable32, Confidence_bounds_on_every_row_that_prints_them) {
   REQUIRE_SHARED("allan/ocxo/ocxo_frequency.txt");
   REQUIRE_SHARED("allan/phasedat/PHASE.DAT");
-  int total = 0, equal = 0;
-  expect_bounds(phase_dat(), kPhaseOctave, total, equal);
-  expect_bounds(ocxo(), kOcxoOctave, total, equal);
-  std::printf("noise type equal to Stable32 on %d of %d octave rows\n", equal, total);
-  EXPECT_GE(equal, 0.95 * total);
+  const Dataset p = phase_dat(), o = ocxo();
+  int rows = 0, rows_exact = 0;
+  const double worst = std::max(max_bound_error(p, kPhaseOctave, Chi2Method::kStable32, rows),
+                                max_bound_error(o, kOcxoOctave, Chi2Method::kStable32, rows));
+  const double worst_exact = std::max(max_bound_error(p, kPhaseOctave, Chi2Method::kExact, rows_exact),
+                                      max_bound_error(o, kOcxoOctave, Chi2Method::kExact, rows_exact));
+  std::printf("bounds on %d rows: max relative error %.3g (exact chi-squared quantiles: %.3g)\n", rows, worst, worst_exact);
+  EXPECT_EQ(rows, 57 + 90);  // 6 x 8 + 9 PHASE.DAT rows, 12 + 13 + 13 + 12 + 13 + 13 + 14 OCXO rows
+  EXPECT_GT(worst_exact, 3e-4);
 }
 
-TEST(Stable32, Automatic_bounds_follow_the_identified_noise) {
+// The noise-type column of every table, each along its own tau sequence: >= 98 % equal.
+// Two columns are not Stable32 1.60 noise identifications and are checked for what they are:
+//  - OCXO TOTDEV all-tau (".003" run without bounds): alpha 0 on all 310 rows, m = 1 included,
+//    where every other table of the same data (TOTDEV octave too) has 1: a placeholder.
+//  - PHASE.DAT TOTDEV all-tau (no version line, allantools took these from Stable32 1.53)
+//    identifies m = 127..239 with 4 to 7 averages, where the 1.60 octave run carries m = 128
+//    and 256 forward (0, where B1 on 7 averages says 1); 1.60 is followed: >= 89 % there.
+TEST(Stable32, Noise_type_on_every_row_of_every_table) {
+  REQUIRE_SHARED("allan/ocxo/ocxo_frequency.txt");
   REQUIRE_SHARED("allan/phasedat/PHASE.DAT");
-  const Dataset d = phase_dat();
-  AllanOptions o;
-  const AllanCurve c = allan(d.phase, d.type, o);
-  const auto rows = noise_test::read_stable32("allan/phasedat/phase_dat_oadev_octave.txt");
-  ASSERT_EQ(c.points.size(), rows.size());
-  for (std::size_t i = 0; i < rows.size(); ++i) {
-    EXPECT_EQ(c.points[i].m, rows[i].m);
-    EXPECT_NEAR(c.points[i].lo / rows[i].lo, 1.0, 1e-3) << "m=" << rows[i].m;
-    EXPECT_NEAR(c.points[i].hi / rows[i].hi, 1.0, 1e-3) << "m=" << rows[i].m;
+  const Dataset p = phase_dat(), o = ocxo();
+  int total = 0;
+  auto check = [&](const Dataset& d, const std::vector<Table>& tables) {
+    for (const auto& t : tables) {
+      int rows = 0;
+      const double agree = noise_agreement(d, t, rows);
+      ASSERT_GT(rows, 0) << t.file;
+      total += rows;
+      if (t.file == "allan/phasedat/phase_dat_totdev.txt") {
+        EXPECT_GE(agree, 0.89) << t.file;
+      } else if (t.file == "allan/ocxo/stable32_totdev_alltau.txt") {
+        for (const auto& r : noise_test::read_stable32(t.file)) ASSERT_EQ(r.alpha, 0) << "m=" << r.m;
+      } else {
+        EXPECT_GE(agree, 0.98) << t.file;
+      }
+    }
+  };
+  check(p, kPhaseAll);
+  check(p, kPhaseOctave);
+  check(o, kOcxoAll);
+  check(o, kOcxoOctave);
+  EXPECT_EQ(total, 125 + 139 * 4 + 125 + 185 + 57 + 261 * 2 + 273 * 4 + 310 + 90);
+}
+
+// allan() end to end on the octave grids: noise type identified along the curve, bounds
+// within 3e-4 of Stable32's (as ratios to the deviation; TOTDEV bias-corrected as Stable32).
+TEST(Stable32, Automatic_bounds_follow_the_identified_noise) {
+  REQUIRE_SHARED("allan/ocxo/ocxo_frequency.txt");
+  REQUIRE_SHARED("allan/phasedat/PHASE.DAT");
+  int rows = 0;
+  double worst = 0;
+  for (int k = 0; k < 2; ++k) {
+    const Dataset d = k == 0 ? phase_dat() : ocxo();
+    for (const auto& t : k == 0 ? kPhaseOctave : kOcxoOctave) {
+      AllanOptions o;
+      o.estimator = t.e;
+      o.totdev_bias_correction = true;
+      const AllanCurve c = allan(d.phase, d.type, o);
+      const auto table = noise_test::read_stable32(t.file);
+      ASSERT_EQ(c.points.size(), table.size()) << t.file;
+      for (std::size_t i = 0; i < table.size(); ++i) {
+        const auto& r = table[i];
+        const auto& q = c.points[i];
+        ASSERT_EQ(q.m, r.m) << t.file;
+        EXPECT_EQ(q.alpha, r.alpha) << t.file << " m=" << r.m;
+        const double el = std::fabs((q.lo / q.dev) / (r.lo / r.dev) - 1), eh = std::fabs((q.hi / q.dev) / (r.hi / r.dev) - 1);
+        EXPECT_LT(el, 3e-4) << t.file << " m=" << r.m;
+        EXPECT_LT(eh, 3e-4) << t.file << " m=" << r.m;
+        worst = std::max({worst, el, eh});
+        ++rows;
+      }
+    }
   }
+  std::printf("allan() octave curves: %d rows, max relative bound error %.3g\n", rows, worst);
+  EXPECT_EQ(rows, 147);
 }

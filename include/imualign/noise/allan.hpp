@@ -12,6 +12,7 @@
 #include <string_view>
 #include <vector>
 
+#include "imualign/noise/edf.hpp"
 #include "imualign/noise/estimator.hpp"
 #include "imualign/noise/phase.hpp"
 #include "imualign/noise/tau_grid.hpp"
@@ -21,7 +22,7 @@ namespace imualign::noise {
 struct AllanOptions {
   Estimator estimator = Estimator::kOadev;
   TauGrid taus;                // default: octave
-  double confidence = 0.683;   // two-sided confidence of the bounds (Stable32's "1 sigma")
+  double confidence = kOneSigmaConfidence;  // two-sided confidence of the bounds: erf(1/sqrt(2)), 1 sigma
   std::optional<int> alpha;    // fixed noise type for every tau; empty: identified per tau
   bool intervals = true;       // false: skip noise identification and bounds (lo = hi = 0)
   // TOTDEV only: divide by the flicker / random-walk bias (totvar_bias), as Stable32 does.
@@ -40,7 +41,7 @@ struct AllanPoint {
   double hi = 0.0;       // upper bound
   int alpha = 0;         // noise type used for the bounds
   double edf = 0.0;      // equivalent degrees of freedom (0 when not computed)
-  std::string_view noise_id;  // "acf", "b1", "fixed" or "" (no intervals)
+  std::string_view noise_id;  // "acf", "b1", "carried", "default", "fixed" or "" (no intervals)
 };
 
 struct AllanCurve {

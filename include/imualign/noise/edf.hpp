@@ -6,7 +6,7 @@
 // generalised autocovariance of the difference filter (their eqs. 7-10) when the sum is
 // short, their fitted tables 1-3 when it is long. TOTDEV: NIST SP1065 table 7.
 // Interval: sigma^2 edf / chi2_{(1+c)/2} <= sigma_true^2 <= sigma^2 edf / chi2_{(1-c)/2}
-// (SP1065 eq. 45).
+// (SP1065 eq. 45), chi-squared quantiles as Stable32 computes them (below).
 #include "imualign/noise/estimator.hpp"
 
 namespace imualign::noise {
@@ -33,11 +33,27 @@ double greenhall_edf(int alpha, int d, long long m, long long phase_points, bool
 // of freedom: the x with P(chi2 <= x) = p, 0 < p < 1.
 double chi2_quantile(double p, double dof);
 
+// The two-sided one-sigma confidence erf(1/sqrt(2)) = 0.6826894921... (Stable32's "0.683").
+inline constexpr double kOneSigmaConfidence = 0.68268949213708585;
+
+// Stable32 inverts the chi-squared CDF iteratively up to 100 degrees of freedom and with the
+// Wilson-Hilferty approximation (Abramowitz and Stegun 26.4.17, normal deviate by 26.2.22
+// with Stable32's a1 = 0.27601) above; that changes bounds by up to 4e-4 relative near
+// edf = 100 (W. Riley's Stable32 source as described by A. Wallin, "Fun with Chi-Squared",
+// 2020). chi2_quantile_stable32 reproduces it.
+inline constexpr double kStable32ExactChi2MaxDof = 100.0;
+double chi2_quantile_stable32(double p, double dof);
+
+enum class Chi2Method {
+  kStable32,  // chi2_quantile_stable32: bounds as Stable32 prints them (the default)
+  kExact,     // chi2_quantile at every dof
+};
+
 struct Interval {
   double lo = 0.0;
   double hi = 0.0;
 };
-// Two-sided interval of a deviation at confidence c (0 < c < 1, e.g. 0.683 "1 sigma").
-Interval confidence_interval(double dev, double edf, double confidence);
+// Two-sided interval of a deviation at confidence c (0 < c < 1, e.g. kOneSigmaConfidence).
+Interval confidence_interval(double dev, double edf, double confidence, Chi2Method method = Chi2Method::kStable32);
 
 }  // namespace imualign::noise
