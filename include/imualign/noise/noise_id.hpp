@@ -9,7 +9,8 @@
 //  - with fewer: the B1 bias ratio (Barnes; Howe, Beard, Greenhall and Riley, PTTI 2000,
 //    tables 3-4), standard variance over Allan variance of the tau-averages compared with
 //    its expected value per noise type (boundaries at geometric means), with the R(n)
-//    ratio MVAR/AVAR separating white from flicker phase for the modified estimators.
+//    ratio MVAR/AVAR separating white from flicker phase (every estimator, as Stable32);
+//  - with fewer than 8 averages (10 for ADEV and HDEV): the previous tau's type carried forward.
 #include <span>
 #include <string_view>
 #include <vector>
