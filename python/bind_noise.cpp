@@ -23,6 +23,7 @@
 #include "imualign/noise/noise_terms.hpp"
 #include "imualign/noise/phase.hpp"
 #include "imualign/noise/tau_grid.hpp"
+#include "imualign/noise/time_error.hpp"
 #include "imualign/report/report.hpp"
 
 namespace imualign::python {
@@ -425,8 +426,35 @@ void bind_channel_csv(py::module_& m) {
 
 }  // namespace
 
+void bind_time_error(py::module_& m) {
+  py::class_<TimeErrorPoint>(m, "TimeErrorPoint", "One tau of MTIE or TIE rms, unit of the phase series")
+      .def_readonly("m", &TimeErrorPoint::m, "averaging factor")
+      .def_readonly("tau_s", &TimeErrorPoint::tau_s, "m tau0, s")
+      .def_readonly("n", &TimeErrorPoint::n, "windows / terms, N - m")
+      .def_readonly("value", &TimeErrorPoint::value, "MTIE or TIE rms");
+  m.def(
+      "mtie",
+      [](const Array& x, double tau0_s, const std::vector<long long>& ms) {
+        const auto s = samples(x, "x");
+        py::gil_scoped_release release;
+        return mtie(s, tau0_s, ms);
+      },
+      py::arg("x"), py::arg("tau0_s"), py::arg("ms"),
+      "MTIE of (N,) phase (angle) samples x every tau0_s at averaging factors ms (SP1065 eq. 31)");
+  m.def(
+      "tie_rms",
+      [](const Array& x, double tau0_s, const std::vector<long long>& ms) {
+        const auto s = samples(x, "x");
+        py::gil_scoped_release release;
+        return tie_rms(s, tau0_s, ms);
+      },
+      py::arg("x"), py::arg("tau0_s"), py::arg("ms"),
+      "TIE rms of (N,) phase (angle) samples x every tau0_s at averaging factors ms (SP1065 eq. 32)");
+}
+
 void bind_noise(py::module_& m) {
   bind_enums_and_grids(m);
+  bind_time_error(m);
   bind_phase_and_deviations(m);
   bind_edf_and_id(m);
   bind_allan(m);

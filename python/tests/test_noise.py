@@ -299,3 +299,20 @@ def test_allan_analysis_example_runs(tmp_path):
     assert 'id="allan-plot"' in html and 'class="allan-points"' in html and 'id="noise-terms"' in html
     arw = [float(line.split("ARW ")[1].split()[0]) for line in r.stdout.splitlines() if line.startswith("gyro ")]
     assert len(arw) == 3 and all(abs(a / 0.3 - 1) < 0.1 for a in arw), r.stdout
+
+
+PHASEDAT = os.path.join(SOURCE, "..", "shared", "data", "allan", "phasedat")
+
+
+@pytest.mark.skipif(not os.path.exists(os.path.join(PHASEDAT, "PHASE.DAT")), reason="../shared/data absent")
+def test_mtie_and_tie_rms_match_stable32_phase_dat():
+    x = np.loadtxt(os.path.join(PHASEDAT, "PHASE.DAT"), comments="#")
+    assert x.size == 1001
+    for name, fn, rows_expected in (("mtie", ia.mtie, 9), ("tierms", ia.tie_rms, 139)):
+        rows = np.loadtxt(os.path.join(PHASEDAT, f"phase_dat_{name}.txt"), comments="#", ndmin=2)
+        assert rows.shape[0] == rows_expected
+        got = fn(x, 1.0, [int(m) for m in rows[:, 0]])
+        assert [p.n for p in got] == [int(n) for n in rows[:, 2]]
+        assert max(abs(p.value / v - 1) for p, v in zip(got, rows[:, 3])) < 1e-4
+    with pytest.raises(ValueError):
+        ia.mtie(x, 1.0, [1001])

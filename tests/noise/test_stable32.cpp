@@ -2,8 +2,11 @@
 // (frequency data), every row: n, deviation, confidence bounds, noise type.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <map>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -11,6 +14,7 @@
 #include "imualign/noise/deviation.hpp"
 #include "imualign/noise/edf.hpp"
 #include "imualign/noise/noise_id.hpp"
+#include "imualign/noise/time_error.hpp"
 #include "reference_data.hpp"
 
 using namespace imualign::noise;
@@ -266,4 +270,87 @@ TEST(Stable32, Automatic_bounds_follow_the_identified_noise) {
   }
   std::printf("allan() octave curves: %d rows, max relative bound error %.3g\n", rows, worst);
   EXPECT_EQ(rows, 147);
+}
+
+// ---- The rest of the Stable32 family (issue 13 item 3) ----
+
+namespace {
+
+struct TimeErrorRow {
+  long long m;
+  double tau_s;
+  long long n;
+  double value;
+};
+
+// Rows "AF Tau # value" of Stable32's MTIE and TIE rms tables.
+std::vector<TimeErrorRow> read_time_error(const std::string& relative) {
+  std::ifstream in(noise_test::shared_path(relative));
+  std::vector<TimeErrorRow> rows;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream s(line);
+    TimeErrorRow r{};
+    if (s >> r.m >> r.tau_s >> r.n >> r.value) rows.push_back(r);
+  }
+  return rows;
+}
+
+void expect_time_error(const std::string& file, bool is_mtie, std::size_t expected_rows) {
+  const std::vector<double> x = noise_test::read_column("allan/phasedat/PHASE.DAT");
+  ASSERT_EQ(x.size(), 1001u);
+  const auto rows = read_time_error(file);
+  ASSERT_EQ(rows.size(), expected_rows) << file;
+  std::vector<long long> ms;
+  for (const auto& r : rows) ms.push_back(r.m);
+  const auto got = is_mtie ? mtie(x, 1.0, ms) : tie_rms(x, 1.0, ms);
+  double worst = 0;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    EXPECT_EQ(got[i].n, rows[i].n) << file << " m=" << rows[i].m;
+    EXPECT_DOUBLE_EQ(got[i].tau_s, rows[i].tau_s) << file;
+    const double e = std::fabs(got[i].value / rows[i].value - 1);
+    EXPECT_LT(e, 1e-4) << file << " m=" << rows[i].m;  // 5 printed digits
+    worst = std::max(worst, e);
+  }
+  std::printf("%s: %zu rows, max relative error %.3g\n", file.c_str(), rows.size(), worst);
+}
+
+}  // namespace
+
+TEST(Stable32, Mtie_every_row) {
+  REQUIRE_SHARED("allan/phasedat/PHASE.DAT");
+  expect_time_error("allan/phasedat/phase_dat_mtie.txt", true, 9);
+}
+
+TEST(Stable32, Tie_rms_every_row) {
+  REQUIRE_SHARED("allan/phasedat/PHASE.DAT");
+  expect_time_error("allan/phasedat/phase_dat_tierms.txt", false, 139);
+}
+
+// MTIE by brute force (every window scanned) on a seeded random walk with a drift, all m.
+TEST(TimeError, Mtie_equals_brute_force_window_scan) {
+  std::vector<double> x(300);
+  unsigned s = 12345;
+  double v = 0;
+  for (auto& e : x) {
+    s = s * 1103515245u + 12345u;
+    v += (static_cast<double>(s >> 8) / 16777216.0 - 0.5) + 0.01;
+    e = v;
+  }
+  std::vector<long long> ms;
+  for (long long m = 1; m < 300; ++m) ms.push_back(m);
+  const auto got = mtie(x, 0.5, ms);
+  for (const auto& p : got) {
+    double worst = 0;
+    for (long long k = 0; k + p.m < 300; ++k) {
+      const auto b = x.begin() + k, e = x.begin() + k + p.m + 1;
+      worst = std::max(worst, *std::max_element(b, e) - *std::min_element(b, e));
+    }
+    ASSERT_EQ(p.value, worst) << "m=" << p.m;
+    ASSERT_EQ(p.n, 300 - p.m);
+  }
+  EXPECT_THROW(mtie(x, 0.5, std::vector<long long>{300}), std::invalid_argument);
+  x[7] = std::nan("");
+  EXPECT_THROW(tie_rms(x, 0.5, std::vector<long long>{1}), std::invalid_argument);
 }
