@@ -24,6 +24,7 @@
 #include "imualign/noise/phase.hpp"
 #include "imualign/noise/tau_grid.hpp"
 #include "imualign/noise/time_error.hpp"
+#include "imualign/noise/total_family.hpp"
 #include "imualign/report/report.hpp"
 
 namespace imualign::python {
@@ -452,6 +453,25 @@ void bind_time_error(py::module_& m) {
       "TIE rms of (N,) phase (angle) samples x every tau0_s at averaging factors ms (SP1065 eq. 32)");
 }
 
+void bind_total_family(py::module_& m) {
+  m.def(
+      "mtotdev",
+      [](const PhaseSeries& p, const std::vector<long long>& ms) {
+        py::gil_scoped_release release;
+        return mtotdev(p, ms);
+      },
+      py::arg("phase"), py::arg("ms"),
+      "Modified total deviation (SP1065 eq. 27) of a phase series at averaging factors ms, no bias correction");
+  m.def(
+      "ttotdev",
+      [](const PhaseSeries& p, const std::vector<long long>& ms) {
+        py::gil_scoped_release release;
+        return ttotdev(p, ms);
+      },
+      py::arg("phase"), py::arg("ms"), "Time total deviation tau/sqrt(3) MTOTDEV (angle unit), no bias correction");
+  m.def("mtotvar_bias", &mtotvar_bias, py::arg("alpha"), "E[MTOTVAR]/MVAR for noise type alpha (2..-2)");
+}
+
 void bind_noise(py::module_& m) {
   bind_enums_and_grids(m);
   bind_time_error(m);
@@ -460,6 +480,7 @@ void bind_noise(py::module_& m) {
   bind_allan(m);
   bind_terms(m);
   bind_channel_csv(m);
+  bind_total_family(m);
 }
 
 }  // namespace imualign::python

@@ -316,3 +316,15 @@ def test_mtie_and_tie_rms_match_stable32_phase_dat():
         assert max(abs(p.value / v - 1) for p, v in zip(got, rows[:, 3])) < 1e-4
     with pytest.raises(ValueError):
         ia.mtie(x, 1.0, [1001])
+
+
+@pytest.mark.skipif(not os.path.exists(os.path.join(PHASEDAT, "PHASE.DAT")), reason="../shared/data absent")
+def test_mtotdev_ttotdev_match_stable32_phase_dat_decade():
+    x = np.loadtxt(os.path.join(PHASEDAT, "PHASE.DAT"), comments="#")
+    p = ia.make_phase(x, ia.DataType.angle, 1.0)
+    for name, fn in (("mtotdev", ia.mtotdev), ("ttotdev", ia.ttotdev)):
+        rows = np.loadtxt(os.path.join(PHASEDAT, f"phase_dat_{name}_decade.txt"), comments="#", ndmin=2)
+        assert rows.shape[0] == 8
+        got = fn(p, [int(m) for m in rows[:, 0]])
+        assert [r.n for r in got] == [int(n) for n in rows[:, 2]]
+        assert max(abs(r.dev / v - 1) for r, v in zip(got, rows[:, 5])) < 1e-4

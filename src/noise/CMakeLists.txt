@@ -11,4 +11,5 @@ target_sources(imualign PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/channel_csv.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/kalibr.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/time_error.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/total_family.cpp
 )

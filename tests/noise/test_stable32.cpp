@@ -15,6 +15,7 @@
 #include "imualign/noise/edf.hpp"
 #include "imualign/noise/noise_id.hpp"
 #include "imualign/noise/time_error.hpp"
+#include "imualign/noise/total_family.hpp"
 #include "reference_data.hpp"
 
 using namespace imualign::noise;
@@ -353,4 +354,42 @@ TEST(TimeError, Mtie_equals_brute_force_window_scan) {
   EXPECT_THROW(mtie(x, 0.5, std::vector<long long>{300}), std::invalid_argument);
   x[7] = std::nan("");
   EXPECT_THROW(tie_rms(x, 0.5, std::vector<long long>{1}), std::invalid_argument);
+}
+
+// MTOTDEV / TTOTDEV on PHASE.DAT: every row of the all-tau tables (158 each), n exactly,
+// deviation within 1e-4 (5 printed digits); the octave and decade rows likewise. The
+// all-tau tables come from Stable32 1.53, which divided the variance by the bias of the
+// row's noise type (0.73 for white rate: m = 1 prints 0.24185 there, 0.20664 in 1.60).
+TEST(Stable32, Mtotdev_and_ttotdev_every_row) {
+  REQUIRE_SHARED("allan/phasedat/PHASE.DAT");
+  const Dataset d = phase_dat();
+  const struct {
+    const char* file;
+    bool time;
+    std::size_t rows;
+    bool biased;
+  } tables[] = {
+      {"allan/phasedat/phase_dat_mtotdev.txt", false, 158, true},
+      {"allan/phasedat/phase_dat_ttotdev_all.txt", true, 158, true},
+      {"allan/phasedat/phase_dat_mtotdev_octave.txt", false, 5, false},
+      {"allan/phasedat/phase_dat_ttotdev_octave.txt", true, 5, false},
+      {"allan/phasedat/phase_dat_mtotdev_decade.txt", false, 8, false},
+      {"allan/phasedat/phase_dat_ttotdev_decade.txt", true, 8, false},
+  };
+  for (const auto& t : tables) {
+    const auto rows = noise_test::read_stable32(t.file);
+    ASSERT_EQ(rows.size(), t.rows) << t.file;
+    std::vector<long long> ms;
+    for (const auto& r : rows) ms.push_back(r.m);
+    const auto got = t.time ? ttotdev(d.phase, ms) : mtotdev(d.phase, ms);
+    double worst = 0;
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      EXPECT_EQ(got[i].n, rows[i].n) << t.file << " m=" << rows[i].m;
+      const double dev = t.biased ? got[i].dev / std::sqrt(mtotvar_bias(rows[i].alpha)) : got[i].dev;
+      const double e = std::fabs(dev / rows[i].dev - 1);
+      EXPECT_LT(e, 1e-4) << t.file << " m=" << rows[i].m;
+      worst = std::max(worst, e);
+    }
+    std::printf("%s: %zu rows, max relative error %.3g\n", t.file, rows.size(), worst);
+  }
 }
