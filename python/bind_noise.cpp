@@ -470,6 +470,16 @@ void bind_total_family(py::module_& m) {
       },
       py::arg("phase"), py::arg("ms"), "Time total deviation tau/sqrt(3) MTOTDEV (angle unit), no bias correction");
   m.def("mtotvar_bias", &mtotvar_bias, py::arg("alpha"), "E[MTOTVAR]/MVAR for noise type alpha (2..-2)");
+  m.def(
+      "htotdev",
+      [](const PhaseSeries& p, const std::vector<long long>& ms) {
+        py::gil_scoped_release release;
+        return htotdev(p, ms);
+      },
+      py::arg("phase"), py::arg("ms"),
+      "Hadamard total deviation of a phase series at averaging factors ms (m = 1: OHDEV), no bias correction");
+  m.def("htotvar_bias", &htotvar_bias, py::arg("alpha"),
+        "E[HTOTVAR]/HVAR for noise type alpha (2..-4); Stable32 divides the variance by it from m = 2");
 }
 
 void bind_noise(py::module_& m) {

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace imualign::noise {
 
@@ -78,6 +79,42 @@ std::vector<RawDeviation> compute(const PhaseSeries& p, std::span<const long lon
 }
 
 }  // namespace
+
+long long htotdev_max_m(long long phase_points) { return (phase_points - 1) / 3; }
+
+double htotvar_bias(int alpha) {
+  static constexpr double kBias[7] = {1.0, 1.0, 0.995, 0.851, 0.771, 0.717, 0.679};  // alpha = 2 .. -4
+  if (alpha < -4 || alpha > 2) throw std::invalid_argument("HTOTVAR bias: noise type alpha must be from -4 to 2");
+  return kBias[2 - alpha];
+}
+
+std::vector<RawDeviation> htotdev(const PhaseSeries& p, std::span<const long long> ms) {
+  const long long np = p.size;
+  std::vector<RawDeviation> out;
+  out.reserve(ms.size());
+  std::vector<double> y;
+  for (const long long m : ms) {
+    if (m < 1 || m > htotdev_max_m(np)) {
+      throw std::invalid_argument("HTOTDEV: averaging factor " + std::to_string(m) + " is outside 1.." +
+                                  std::to_string(htotdev_max_m(np)) + " for " + std::to_string(np) + " phase points");
+    }
+    if (m == 1) {
+      const long long one[1] = {1};
+      out.push_back(compute_deviations(p, Estimator::kOhdev, one)[0]);
+      continue;
+    }
+    if (y.empty()) {
+      y.resize(static_cast<std::size_t>(np - 1));
+      for (long long i = 0; i + 1 < np; ++i) y[static_cast<std::size_t>(i)] = p.data()[i + 1] - p.data()[i];
+    }
+    const long long ny = np - 1, n = ny - 3 * m + 1;
+    // mtot_sum gives sum over subsequences of <((a - 2b + c)/m)^2>; HVAR carries 1/6.
+    const long double var = mtot_sum(y.data(), ny, m) / (6 * static_cast<long double>(n));
+    const double dev = static_cast<double>(std::sqrt(var)) * p.scale / p.tau0_s;
+    out.push_back({m, static_cast<double>(m) * p.tau0_s, n, dev});
+  }
+  return out;
+}
 
 std::vector<RawDeviation> mtotdev(const PhaseSeries& phase, std::span<const long long> ms) { return compute(phase, ms, false); }
 std::vector<RawDeviation> ttotdev(const PhaseSeries& phase, std::span<const long long> ms) { return compute(phase, ms, true); }

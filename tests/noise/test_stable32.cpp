@@ -393,3 +393,47 @@ TEST(Stable32, Mtotdev_and_ttotdev_every_row) {
     std::printf("%s: %zu rows, max relative error %.3g\n", t.file, rows.size(), worst);
   }
 }
+
+// Rows that Stable32 wrote but commented out ("#   32 3.2000e+01 ..."), e.g. the octave
+// rows from m = 32 of the MTOTDEV/TTOTDEV/HTOTDEV runs.
+std::vector<Stable32Row> read_commented_rows(const std::string& relative) {
+  std::ifstream in(noise_test::shared_path(relative));
+  std::vector<Stable32Row> rows;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.size() < 2 || line[0] != '#') continue;
+    std::istringstream s(line.substr(1));
+    Stable32Row r{};
+    if (s >> r.m >> r.tau_s >> r.n >> r.alpha >> r.lo >> r.dev >> r.hi) rows.push_back(r);
+  }
+  return rows;
+}
+
+// HTOTDEV on PHASE.DAT, Stable32 1.60 octave runs with and without its bias correction
+// (5 rows each, and the 4 rows from m = 32 that the files carry commented out): n exactly,
+// deviation within 1e-4. The corrected run divides the variance by htotvar_bias(alpha)
+// from m = 2 (m = 1 is plain HDEV, identical in both files).
+TEST(Stable32, Htotdev_with_and_without_bias_correction) {
+  REQUIRE_SHARED("allan/phasedat/PHASE.DAT");
+  const Dataset d = phase_dat();
+  for (const bool bias : {false, true}) {
+    const std::string file = bias ? "allan/phasedat/phase_dat_htotdev_octave.txt" : "allan/phasedat/phase_dat_htotdev_octave_nobias.txt";
+    auto rows = noise_test::read_stable32(file);
+    ASSERT_EQ(rows.size(), 5u) << file;
+    const auto more = read_commented_rows(file);  // m = 32 .. 256
+    ASSERT_EQ(more.size(), 4u) << file;
+    rows.insert(rows.end(), more.begin(), more.end());
+    std::vector<long long> ms;
+    for (const auto& r : rows) ms.push_back(r.m);
+    const auto got = htotdev(d.phase, ms);
+    double worst = 0;
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      EXPECT_EQ(got[i].n, rows[i].n) << file << " m=" << rows[i].m;
+      const double dev = bias && rows[i].m > 1 ? got[i].dev / std::sqrt(htotvar_bias(rows[i].alpha)) : got[i].dev;
+      const double e = std::fabs(dev / rows[i].dev - 1);
+      EXPECT_LT(e, 1e-4) << file << " m=" << rows[i].m;
+      worst = std::max(worst, e);
+    }
+    std::printf("%s: %zu rows, max relative error %.3g\n", file.c_str(), rows.size(), worst);
+  }
+}

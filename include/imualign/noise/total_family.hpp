@@ -30,4 +30,16 @@ double mtotvar_bias(int alpha);
 std::vector<RawDeviation> mtotdev(const PhaseSeries& phase, std::span<const long long> ms);
 std::vector<RawDeviation> ttotdev(const PhaseSeries& phase, std::span<const long long> ms);
 
+// HTOTDEV (Howe, Beard, Greenhall, Riley, PTTI 2000; SP1065 section 5.2.14): the MTOTDEV
+// construction applied to the N - 1 rates y (each 3m-point rate subsequence loses its
+// half-average linear trend and is mirrored at both ends to 9m points), HTOTVAR = mean over
+// the N - 3m subsequences of (1/6) <(ybar1 - 2 ybar2 + ybar3)^2> over their 6m positions;
+// m = 1 is the overlapping Hadamard deviation (n = N - 3). Without bias correction; with it,
+// divide the variance by htotvar_bias(alpha) (what Stable32 does by default, from m = 2).
+std::vector<RawDeviation> htotdev(const PhaseSeries& phase, std::span<const long long> ms);
+long long htotdev_max_m(long long phase_points);  // floor((N - 1) / 3)
+// E[HTOTVAR] / HVAR: 0.995 white rate, 0.851 flicker rate, 0.771 random-walk rate, 0.717
+// flicker walk, 0.679 random run (alpha 0 .. -4); 1 for phase noise (alpha 1, 2).
+double htotvar_bias(int alpha);
+
 }  // namespace imualign::noise
