@@ -23,6 +23,7 @@
 #include "imualign/noise/noise_terms.hpp"
 #include "imualign/noise/phase.hpp"
 #include "imualign/noise/tau_grid.hpp"
+#include "imualign/noise/theo1.hpp"
 #include "imualign/noise/time_error.hpp"
 #include "imualign/noise/total_family.hpp"
 #include "imualign/report/report.hpp"
@@ -478,6 +479,14 @@ void bind_total_family(py::module_& m) {
       },
       py::arg("phase"), py::arg("ms"),
       "Hadamard total deviation of a phase series at averaging factors ms (m = 1: OHDEV), no bias correction");
+  m.def(
+      "theo1",
+      [](const PhaseSeries& p, const std::vector<long long>& ms) {
+        py::gil_scoped_release release;
+        return theo1(p, ms);
+      },
+      py::arg("phase"), py::arg("ms"),
+      "THEO1 (SP1065 eq. 30) at even averaging factors ms, tau = 0.75 m tau0, no bias correction");
   m.def("htotvar_bias", &htotvar_bias, py::arg("alpha"),
         "E[HTOTVAR]/HVAR for noise type alpha (2..-4); Stable32 divides the variance by it from m = 2");
 }

@@ -15,6 +15,7 @@
 #include "imualign/noise/edf.hpp"
 #include "imualign/noise/noise_id.hpp"
 #include "imualign/noise/time_error.hpp"
+#include "imualign/noise/theo1.hpp"
 #include "imualign/noise/total_family.hpp"
 #include "reference_data.hpp"
 
@@ -436,4 +437,45 @@ TEST(Stable32, Htotdev_with_and_without_bias_correction) {
     }
     std::printf("%s: %zu rows, max relative error %.3g\n", file.c_str(), rows.size(), worst);
   }
+}
+
+// THEO1 on PHASE.DAT against Stable32 1.60 with alpha = 0 (no bias correction): every even
+// m of the all-tau table (181 rows) and the decade rows (7), n and tau exactly, deviation
+// within 1e-4. ("Thêo1 #" is printed as a float: 4.9550e+03.)
+TEST(Stable32, Theo1_every_row) {
+  REQUIRE_SHARED("allan/phasedat/PHASE.DAT");
+  const Dataset d = phase_dat();
+  for (const auto& [file, expected] : std::vector<std::pair<std::string, std::size_t>>{
+           {"allan/phasedat/phase_dat_theo1_alpha0.txt", 181}, {"allan/phasedat/phase_dat_theo1_alpha0_decade.txt", 7}}) {
+    std::ifstream in(noise_test::shared_path(file));
+    std::vector<long long> ms;
+    std::vector<double> taus, ns, devs;
+    std::string line;
+    while (std::getline(in, line)) {
+      if (line.empty() || line[0] == '#') continue;
+      std::istringstream s(line);
+      long long m;
+      double tau, n, lo, dev, hi;
+      int alpha;
+      if (s >> m >> tau >> n >> alpha >> lo >> dev >> hi) {
+        ASSERT_EQ(alpha, 0) << file;
+        ms.push_back(m);
+        taus.push_back(tau);
+        ns.push_back(n);
+        devs.push_back(dev);
+      }
+    }
+    ASSERT_EQ(ms.size(), expected) << file;
+    const auto got = theo1(d.phase, ms);
+    double worst = 0;
+    for (std::size_t i = 0; i < ms.size(); ++i) {
+      EXPECT_NEAR(static_cast<double>(got[i].n), ns[i], 1e-4 * ns[i]) << file << " m=" << ms[i];
+      EXPECT_DOUBLE_EQ(got[i].tau_s, taus[i]) << file << " m=" << ms[i];
+      const double e = std::fabs(got[i].dev / devs[i] - 1);
+      EXPECT_LT(e, 1e-4) << file << " m=" << ms[i];
+      worst = std::max(worst, e);
+    }
+    std::printf("%s: %zu rows, max relative error %.3g\n", file.c_str(), ms.size(), worst);
+  }
+  EXPECT_THROW(theo1(d.phase, std::vector<long long>{11}), std::invalid_argument);
 }
