@@ -84,7 +84,10 @@ void bind_enums_and_grids(py::module_& m) {
       .value("hdev", Estimator::kHdev, "Hadamard deviation, non-overlapping")
       .value("ohdev", Estimator::kOhdev, "overlapping Hadamard deviation")
       .value("tdev", Estimator::kTdev, "time deviation tau/sqrt(3) MDEV, in angle units (rad for a gyro)")
-      .value("totdev", Estimator::kTotdev, "total deviation (phase reflected at both ends)");
+      .value("totdev", Estimator::kTotdev, "total deviation (phase reflected at both ends)")
+      .value("mtotdev", Estimator::kMtotdev, "modified total deviation (no bounds yet)")
+      .value("ttotdev", Estimator::kTtotdev, "time total deviation tau/sqrt(3) MTOTDEV, angle units (no bounds yet)")
+      .value("htotdev", Estimator::kHtotdev, "Hadamard total deviation, no bias correction (no bounds yet)");
   py::enum_<DataType>(m, "DataType", "Kind of the samples: rate (rad/s, m/s^2) or angle (rad, m/s; phase-type)")
       .value("rate", DataType::kRate)
       .value("angle", DataType::kAngle);

@@ -120,7 +120,7 @@ int run_allan(const AllanFlags& f) {
       throw std::invalid_argument("--alpha: expected auto or an integer noise type from -4 to 2, found '" + f.alpha + "'");
     }
   }
-  const bool tdev = est == noise::Estimator::kTdev;
+  const bool tdev = noise::is_time_deviation(est);
 
   noise::ChannelCsvOptions co;
   co.columns = split_list(f.columns);
@@ -135,7 +135,7 @@ int run_allan(const AllanFlags& f) {
   std::fprintf(stderr, "allan: %s: %zu rows at %.6g Hz (%.3f h), %zu channel(s), %s\n", f.in.c_str(), csv.rows,
                csv.sample_rate_hz, static_cast<double>(csv.rows) / csv.sample_rate_hz / 3600.0, csv.columns.size(),
                std::string(noise::name(est)).c_str());
-  if (!f.no_intervals) {
+  if (!f.no_intervals && noise::has_confidence_intervals(est)) {
     std::fprintf(stderr, "allan: bounds at two-sided confidence %.10g%s\n", f.confidence,
                  f.confidence == noise::kOneSigmaConfidence ? " (1 sigma, erf(1/sqrt(2)); Stable32's 0.683)" : "");
   }
@@ -320,7 +320,7 @@ Subcommand add_allan(CLI::App& root) {
   app->add_option("--sample-rate-hz", f->sample_rate_hz, "Sample rate, Hz (needed without t_s; checked with it)")->check(CLI::PositiveNumber);
   app->add_option("--time-tolerance", f->time_tolerance, "Allowed deviation of a time step from the mean step (fraction)")
       ->capture_default_str()->check(CLI::PositiveNumber);
-  app->add_option("--estimator", f->estimator, "adev, oadev, mdev, hdev, ohdev, tdev or totdev")->capture_default_str();
+  app->add_option("--estimator", f->estimator, "adev, oadev, mdev, hdev, ohdev, tdev, totdev, mtotdev, ttotdev or htotdev (the last three without bounds)")->capture_default_str();
   app->add_option("--taus", f->taus, "Tau grid: octave, decade, all, N/decade or a list of taus in s")->capture_default_str();
   app->add_option("--confidence", f->confidence, "Two-sided confidence of the bounds (default erf(1/sqrt(2)) = 0.6826894921, 1 sigma)")->capture_default_str();
   app->add_option("--alpha", f->alpha, "Noise type for the bounds: auto (identified per tau) or -4..2")->capture_default_str();

@@ -38,7 +38,7 @@ AllanCurve allan(const PhaseSeries& phase, DataType type, const AllanOptions& o)
     p.m = raw[i].m;
     p.n = raw[i].n;
     p.dev = raw[i].dev;
-    if (o.intervals) {
+    if (o.intervals && has_confidence_intervals(o.estimator)) {
       if (o.alpha) {
         p.alpha = *o.alpha;
         p.noise_id = "fixed";

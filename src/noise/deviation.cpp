@@ -1,5 +1,7 @@
 #include "imualign/noise/deviation.hpp"
 
+#include "imualign/noise/total_family.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <numeric>
@@ -239,6 +241,9 @@ std::vector<RawDeviation> compute_deviations(const PhaseSeries& phase, Estimator
       throw std::invalid_argument(msg.str());
     }
   }
+  if (e == Estimator::kMtotdev) return mtotdev(phase, ms);
+  if (e == Estimator::kTtotdev) return ttotdev(phase, ms);
+  if (e == Estimator::kHtotdev) return htotdev(phase, ms);
   std::vector<double> sums(ms.size());
   const int order = difference_order(e);
   if (is_overlapping(e)) {
@@ -277,6 +282,10 @@ std::vector<RawDeviation> compute_deviations(const PhaseSeries& phase, Estimator
       case Estimator::kTotdev:
         var = (sums[i] + totdev_boundary(phase.data(), np, m)) / (2.0 * md * md * n);  // SP1065 eq. 25
         break;
+      case Estimator::kMtotdev:
+      case Estimator::kTtotdev:
+      case Estimator::kHtotdev:
+        break;  // computed above
     }
     const double scale = phase.scale / phase.tau0_s;  // x * scale / tau0 is a rate
     r.dev = std::sqrt(var) * scale;

@@ -149,6 +149,10 @@ double greenhall_edf(int alpha, int d, long long m, long long phase_points, bool
 }
 
 double equivalent_dof(Estimator e, const EdfInput& in) {
+  if (!has_confidence_intervals(e)) {
+    throw std::invalid_argument(std::string("EDF: not available for ") + std::string(name(e)) +
+                                " (its Stable32 bounds are not reproduced yet)");
+  }
   if (e == Estimator::kTotdev && in.alpha <= 0 && in.alpha >= -2) {
     // SP1065 table 7: edf = b T / tau - c with T / tau = N / m.
     static constexpr double kB[3] = {1.50, 1.17, 0.93}, kC[3] = {0.0, 0.22, 0.36};

@@ -8,7 +8,7 @@
 namespace imualign::noise {
 
 namespace {
-constexpr std::array<std::pair<Estimator, std::string_view>, 7> kNames = {{
+constexpr std::array<std::pair<Estimator, std::string_view>, 10> kNames = {{
     {Estimator::kAdev, "adev"},
     {Estimator::kOadev, "oadev"},
     {Estimator::kMdev, "mdev"},
@@ -16,6 +16,9 @@ constexpr std::array<std::pair<Estimator, std::string_view>, 7> kNames = {{
     {Estimator::kOhdev, "ohdev"},
     {Estimator::kTdev, "tdev"},
     {Estimator::kTotdev, "totdev"},
+    {Estimator::kMtotdev, "mtotdev"},
+    {Estimator::kTtotdev, "ttotdev"},
+    {Estimator::kHtotdev, "htotdev"},
 }};
 }  // namespace
 
@@ -31,16 +34,24 @@ Estimator parse_estimator(std::string_view text) {
     if (n == text) return est;
   }
   throw std::invalid_argument("unknown estimator '" + std::string(text) +
-                              "'; expected one of adev, oadev, mdev, hdev, ohdev, tdev, totdev");
+                              "'; expected one of adev, oadev, mdev, hdev, ohdev, tdev, totdev, mtotdev, ttotdev, htotdev");
 }
 
-int difference_order(Estimator e) { return (e == Estimator::kHdev || e == Estimator::kOhdev) ? 3 : 2; }
+int difference_order(Estimator e) {
+  return (e == Estimator::kHdev || e == Estimator::kOhdev || e == Estimator::kHtotdev) ? 3 : 2;
+}
 
 bool is_overlapping(Estimator e) { return e != Estimator::kAdev && e != Estimator::kHdev; }
 
-bool is_modified(Estimator e) { return e == Estimator::kMdev || e == Estimator::kTdev; }
+bool is_modified(Estimator e) {
+  return e == Estimator::kMdev || e == Estimator::kTdev || e == Estimator::kMtotdev || e == Estimator::kTtotdev;
+}
 
-bool is_time_deviation(Estimator e) { return e == Estimator::kTdev; }
+bool is_time_deviation(Estimator e) { return e == Estimator::kTdev || e == Estimator::kTtotdev; }
+
+bool has_confidence_intervals(Estimator e) {
+  return e != Estimator::kMtotdev && e != Estimator::kTtotdev && e != Estimator::kHtotdev;
+}
 
 long long max_averaging_factor(Estimator e, long long np) {
   if (np < 3) return 0;
@@ -51,9 +62,12 @@ long long max_averaging_factor(Estimator e, long long np) {
       return (np - 1) / 2;
     case Estimator::kMdev:
     case Estimator::kTdev:
+    case Estimator::kMtotdev:
+    case Estimator::kTtotdev:
       return np / 3;
     case Estimator::kHdev:
     case Estimator::kOhdev:
+    case Estimator::kHtotdev:
       return (np - 1) / 3;
   }
   return 0;
@@ -72,9 +86,13 @@ long long term_count(Estimator e, long long np, long long m) {
       return np - 3 * m;
     case Estimator::kMdev:
     case Estimator::kTdev:
+    case Estimator::kMtotdev:
+    case Estimator::kTtotdev:
       return np - 3 * m + 1;
     case Estimator::kTotdev:
       return np - 2;
+    case Estimator::kHtotdev:
+      return np - 3 * m;  // N - 1 rates, N - 3m subsequences (m = 1: OHDEV's N - 3)
   }
   return 0;
 }

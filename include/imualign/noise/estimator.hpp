@@ -15,13 +15,16 @@ enum class Estimator {
   kOhdev,   // overlapping Hadamard deviation (SP1065 eq. 20)
   kTdev,    // time deviation, tau / sqrt(3) * MDEV (SP1065 eq. 15)
   kTotdev,  // total deviation, phase reflected at both ends (SP1065 eq. 25)
+  kMtotdev,  // modified total deviation (SP1065 eq. 27; total_family.hpp)
+  kTtotdev,  // time total deviation, tau / sqrt(3) MTOTDEV (SP1065 eq. 28)
+  kHtotdev,  // Hadamard total deviation (SP1065 section 5.2.14; m = 1 is OHDEV)
 };
 
 // Rate (frequency-type) samples y_k, e.g. gyro rate in rad/s, or angle (phase-type)
 // samples x_k, e.g. integrated angle in rad, with y_k = (x_{k+1} - x_k) / tau0.
 enum class DataType { kRate, kAngle };
 
-// "adev", "oadev", "mdev", "hdev", "ohdev", "tdev", "totdev".
+// "adev", "oadev", "mdev", "hdev", "ohdev", "tdev", "totdev", "mtotdev", "ttotdev", "htotdev".
 std::string_view name(Estimator e);
 // Inverse of name(); throws std::invalid_argument listing the accepted names.
 Estimator parse_estimator(std::string_view text);
@@ -29,9 +32,13 @@ Estimator parse_estimator(std::string_view text);
 // Order of the phase difference behind the estimator: 2 for the Allan family, 3 for Hadamard.
 int difference_order(Estimator e);
 bool is_overlapping(Estimator e);  // overlapping estimators use every start index
-bool is_modified(Estimator e);     // MDEV and TDEV average phase over the cluster
-// TDEV is a time (angle) deviation; all the others are rate deviations.
+bool is_modified(Estimator e);     // MDEV, TDEV, MTOTDEV, TTOTDEV average phase over the cluster
+// TDEV and TTOTDEV are time (angle) deviations; all the others are rate deviations.
 bool is_time_deviation(Estimator e);
+
+// Whether equivalent_dof and confidence bounds are defined for it (not yet for MTOTDEV,
+// TTOTDEV and HTOTDEV: SP1065 table 8 does not reproduce Stable32's bounds).
+bool has_confidence_intervals(Estimator e);
 
 // Largest averaging factor m for which the estimator has at least one term, given the
 // number of phase points (rate samples + 1).
