@@ -23,6 +23,9 @@
 #include "imualign/noise/noise_terms.hpp"
 #include "imualign/noise/phase.hpp"
 #include "imualign/noise/tau_grid.hpp"
+#include "imualign/noise/theo1.hpp"
+#include "imualign/noise/time_error.hpp"
+#include "imualign/noise/total_family.hpp"
 #include "imualign/report/report.hpp"
 
 namespace imualign::python {
@@ -81,7 +84,10 @@ void bind_enums_and_grids(py::module_& m) {
       .value("hdev", Estimator::kHdev, "Hadamard deviation, non-overlapping")
       .value("ohdev", Estimator::kOhdev, "overlapping Hadamard deviation")
       .value("tdev", Estimator::kTdev, "time deviation tau/sqrt(3) MDEV, in angle units (rad for a gyro)")
-      .value("totdev", Estimator::kTotdev, "total deviation (phase reflected at both ends)");
+      .value("totdev", Estimator::kTotdev, "total deviation (phase reflected at both ends)")
+      .value("mtotdev", Estimator::kMtotdev, "modified total deviation (no bounds yet)")
+      .value("ttotdev", Estimator::kTtotdev, "time total deviation tau/sqrt(3) MTOTDEV, angle units (no bounds yet)")
+      .value("htotdev", Estimator::kHtotdev, "Hadamard total deviation, no bias correction (no bounds yet)");
   py::enum_<DataType>(m, "DataType", "Kind of the samples: rate (rad/s, m/s^2) or angle (rad, m/s; phase-type)")
       .value("rate", DataType::kRate)
       .value("angle", DataType::kAngle);
@@ -190,13 +196,21 @@ void bind_edf_and_id(py::module_& m) {
       .def(py::init<>())
       .def_readonly("lo", &Interval::lo)
       .def_readonly("hi", &Interval::hi);
+  m.attr("ONE_SIGMA_CONFIDENCE") = kOneSigmaConfidence;
+  m.def("chi2_quantile_stable32", &chi2_quantile_stable32, py::arg("p"), py::arg("dof"),
+        "chi2_quantile as Stable32 computes it: exact up to 100 dof, Wilson-Hilferty (A&S 26.4.17) above");
+  py::enum_<Chi2Method>(m, "Chi2Method", "How confidence_interval inverts the chi-squared CDF")
+      .value("stable32", Chi2Method::kStable32, "as Stable32 (exact up to 100 dof, Wilson-Hilferty above)")
+      .value("exact", Chi2Method::kExact, "exact at every dof");
   m.def("confidence_interval", &confidence_interval, py::arg("dev"), py::arg("edf"), py::arg("confidence"),
-        "Chi-squared interval (SP1065 eq. 45) at two-sided confidence 0 < c < 1 (0.683 = 1 sigma)");
+        py::arg("method") = Chi2Method::kStable32,
+        "Chi-squared interval (SP1065 eq. 45) at two-sided confidence 0 < c < 1 "
+        "(ONE_SIGMA_CONFIDENCE = erf(1/sqrt(2)) = 0.6826894921 = 1 sigma)");
 
   py::class_<NoiseId>(m, "NoiseId", "Dominant power-law noise type at one tau (Stable32's method)")
       .def_readonly("alpha", &NoiseId::alpha, "rounded noise type")
       .def_readonly("alpha_estimate", &NoiseId::alpha_estimate, "lag-1 estimate before rounding (NaN for B1)")
-      .def_readonly("method", &NoiseId::method, "'acf' or 'b1'");
+      .def_readonly("method", &NoiseId::method, "'acf', 'b1', 'carried' (previous tau's type) or 'default'");
   m.def(
       "identify_noise",
       [](const PhaseSeries& p, DataType type, Estimator e, long long mm) {
@@ -204,7 +218,17 @@ void bind_edf_and_id(py::module_& m) {
         return identify_noise(p, type, e, mm);
       },
       py::arg("phase"), py::arg("data_type"), py::arg("estimator"), py::arg("m"),
-      "Lag-1 autocorrelation (>= 30 points at tau) or B1 ratio noise identification at averaging factor m");
+      "Lag-1 autocorrelation (>= 30 averages at tau) or B1 ratio noise identification at averaging factor m "
+      "(with too few averages: alpha 0, method 'default'; identify_noise_curve carries the previous tau forward)");
+  m.def(
+      "identify_noise_curve",
+      [](const PhaseSeries& p, DataType type, Estimator e, const std::vector<long long>& ms) {
+        py::gil_scoped_release release;
+        return identify_noise(p, type, e, std::span<const long long>(ms));
+      },
+      py::arg("phase"), py::arg("data_type"), py::arg("estimator"), py::arg("ms"),
+      "Noise identification along a curve of averaging factors ms, each carrying its predecessor forward "
+      "where too few averages remain (as Stable32)");
 }
 
 void bind_allan(py::module_& m) {
@@ -223,11 +247,11 @@ void bind_allan(py::module_& m) {
              return o;
            }),
            py::kw_only(), py::arg("estimator") = Estimator::kOadev, py::arg("taus") = "octave",
-           py::arg("confidence") = 0.683, py::arg("alpha") = std::nullopt, py::arg("intervals") = true,
+           py::arg("confidence") = kOneSigmaConfidence, py::arg("alpha") = std::nullopt, py::arg("intervals") = true,
            py::arg("totdev_bias_correction") = false, py::arg("threads") = 1)
       .def_readwrite("estimator", &AllanOptions::estimator)
       .def_readwrite("taus", &AllanOptions::taus, "TauGrid (or a str such as '10/decade'); default octave")
-      .def_readwrite("confidence", &AllanOptions::confidence, "two-sided confidence of lo/hi (0.683 = 1 sigma)")
+      .def_readwrite("confidence", &AllanOptions::confidence, "two-sided confidence of lo/hi (default erf(1/sqrt(2)) = 0.6826894921, 1 sigma)")
       .def_readwrite("alpha", &AllanOptions::alpha, "fixed noise type for every tau, None: identified per tau")
       .def_readwrite("intervals", &AllanOptions::intervals, "False: no noise identification and no bounds (lo = hi = 0)")
       .def_readwrite("totdev_bias_correction", &AllanOptions::totdev_bias_correction, "TOTDEV: divide by totvar_bias")
@@ -244,7 +268,7 @@ void bind_allan(py::module_& m) {
       .def_readonly("hi", &AllanPoint::hi, "upper bound (0 when not computed)")
       .def_readonly("alpha", &AllanPoint::alpha, "noise type used for the bounds")
       .def_readonly("edf", &AllanPoint::edf, "equivalent degrees of freedom (0 when not computed)")
-      .def_readonly("noise_id", &AllanPoint::noise_id, "'acf', 'b1', 'fixed' or '' (no intervals)");
+      .def_readonly("noise_id", &AllanPoint::noise_id, "'acf', 'b1', 'carried', 'default', 'fixed' or '' (no intervals)");
   py::class_<AllanCurve>(m, "AllanCurve",
                          "Deviation curve; points plus (N,) array views of their columns (tau_s, dev, lo, hi, m, n, alpha, edf)")
       .def(py::init<>())
@@ -407,13 +431,78 @@ void bind_channel_csv(py::module_& m) {
 
 }  // namespace
 
+void bind_time_error(py::module_& m) {
+  py::class_<TimeErrorPoint>(m, "TimeErrorPoint", "One tau of MTIE or TIE rms, unit of the phase series")
+      .def_readonly("m", &TimeErrorPoint::m, "averaging factor")
+      .def_readonly("tau_s", &TimeErrorPoint::tau_s, "m tau0, s")
+      .def_readonly("n", &TimeErrorPoint::n, "windows / terms, N - m")
+      .def_readonly("value", &TimeErrorPoint::value, "MTIE or TIE rms");
+  m.def(
+      "mtie",
+      [](const Array& x, double tau0_s, const std::vector<long long>& ms) {
+        const auto s = samples(x, "x");
+        py::gil_scoped_release release;
+        return mtie(s, tau0_s, ms);
+      },
+      py::arg("x"), py::arg("tau0_s"), py::arg("ms"),
+      "MTIE of (N,) phase (angle) samples x every tau0_s at averaging factors ms (SP1065 eq. 31)");
+  m.def(
+      "tie_rms",
+      [](const Array& x, double tau0_s, const std::vector<long long>& ms) {
+        const auto s = samples(x, "x");
+        py::gil_scoped_release release;
+        return tie_rms(s, tau0_s, ms);
+      },
+      py::arg("x"), py::arg("tau0_s"), py::arg("ms"),
+      "TIE rms of (N,) phase (angle) samples x every tau0_s at averaging factors ms (SP1065 eq. 32)");
+}
+
+void bind_total_family(py::module_& m) {
+  m.def(
+      "mtotdev",
+      [](const PhaseSeries& p, const std::vector<long long>& ms) {
+        py::gil_scoped_release release;
+        return mtotdev(p, ms);
+      },
+      py::arg("phase"), py::arg("ms"),
+      "Modified total deviation (SP1065 eq. 27) of a phase series at averaging factors ms, no bias correction");
+  m.def(
+      "ttotdev",
+      [](const PhaseSeries& p, const std::vector<long long>& ms) {
+        py::gil_scoped_release release;
+        return ttotdev(p, ms);
+      },
+      py::arg("phase"), py::arg("ms"), "Time total deviation tau/sqrt(3) MTOTDEV (angle unit), no bias correction");
+  m.def("mtotvar_bias", &mtotvar_bias, py::arg("alpha"), "E[MTOTVAR]/MVAR for noise type alpha (2..-2)");
+  m.def(
+      "htotdev",
+      [](const PhaseSeries& p, const std::vector<long long>& ms) {
+        py::gil_scoped_release release;
+        return htotdev(p, ms);
+      },
+      py::arg("phase"), py::arg("ms"),
+      "Hadamard total deviation of a phase series at averaging factors ms (m = 1: OHDEV), no bias correction");
+  m.def(
+      "theo1",
+      [](const PhaseSeries& p, const std::vector<long long>& ms) {
+        py::gil_scoped_release release;
+        return theo1(p, ms);
+      },
+      py::arg("phase"), py::arg("ms"),
+      "THEO1 (SP1065 eq. 30) at even averaging factors ms, tau = 0.75 m tau0, no bias correction");
+  m.def("htotvar_bias", &htotvar_bias, py::arg("alpha"),
+        "E[HTOTVAR]/HVAR for noise type alpha (2..-4); Stable32 divides the variance by it from m = 2");
+}
+
 void bind_noise(py::module_& m) {
   bind_enums_and_grids(m);
+  bind_time_error(m);
   bind_phase_and_deviations(m);
   bind_edf_and_id(m);
   bind_allan(m);
   bind_terms(m);
   bind_channel_csv(m);
+  bind_total_family(m);
 }
 
 }  // namespace imualign::python

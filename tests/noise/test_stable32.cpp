@@ -2,8 +2,11 @@
 // (frequency data), every row: n, deviation, confidence bounds, noise type.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <map>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -11,6 +14,9 @@
 #include "imualign/noise/deviation.hpp"
 #include "imualign/noise/edf.hpp"
 #include "imualign/noise/noise_id.hpp"
+#include "imualign/noise/time_error.hpp"
+#include "imualign/noise/theo1.hpp"
+#include "imualign/noise/total_family.hpp"
 #include "reference_data.hpp"
 
 using namespace imualign::noise;
@@ -90,8 +96,10 @@ void expect_rows(const Dataset& d, const std::vector<Table>& tables, double dev_
 }
 
 // Bounds with Stable32's alpha, compared as bound/deviation so that the comparison tests the
-// EDF and chi-squared part alone (see the OCXO note below).
-void expect_bounds(const Dataset& d, const std::vector<Table>& tables, int& rows_total, int& alpha_equal) {
+// EDF and chi-squared part alone (see the OCXO note below). Returns the largest relative
+// error of either bound over the rows that print bounds; counts those rows.
+double max_bound_error(const Dataset& d, const std::vector<Table>& tables, Chi2Method method, int& rows_total) {
+  double worst = 0;
   for (const auto& t : tables) {
     const auto rows = noise_test::read_stable32(t.file);
     int checked = 0;  // a table without bounds must not pass silently (issue 18)
@@ -99,20 +107,42 @@ void expect_bounds(const Dataset& d, const std::vector<Table>& tables, int& rows
       if (r.lo <= 0 || r.hi <= 0) continue;
       ++checked;
       const double edf = equivalent_dof(t.e, {r.alpha, r.m, d.phase.size});
-      const Interval ci = confidence_interval(1.0, edf, 0.683);
-      EXPECT_NEAR(ci.lo / (r.lo / r.dev), 1.0, 1e-3) << t.file << " m=" << r.m << " alpha=" << r.alpha << " edf=" << edf;
-      EXPECT_NEAR(ci.hi / (r.hi / r.dev), 1.0, 1e-3) << t.file << " m=" << r.m << " alpha=" << r.alpha << " edf=" << edf;
-      const NoiseId id = identify_noise(d.phase, d.type, t.e, r.m);
-      ++rows_total;
-      if (id.alpha == r.alpha) {
-        ++alpha_equal;
-      } else {
-        std::printf("  noise id differs: %s m=%lld Stable32 %d, ours %d (%s)\n", t.file.c_str(), r.m, r.alpha, id.alpha,
-                    std::string(id.method).c_str());
+      const Interval ci = confidence_interval(1.0, edf, kOneSigmaConfidence, method);
+      const double el = std::fabs(ci.lo / (r.lo / r.dev) - 1), eh = std::fabs(ci.hi / (r.hi / r.dev) - 1);
+      if (method == Chi2Method::kStable32) {
+        EXPECT_LT(el, 3e-4) << t.file << " m=" << r.m << " alpha=" << r.alpha << " edf=" << edf;
+        EXPECT_LT(eh, 3e-4) << t.file << " m=" << r.m << " alpha=" << r.alpha << " edf=" << edf;
       }
+      worst = std::max({worst, el, eh});
+      ++rows_total;
     }
     EXPECT_GT(checked, 0) << t.file << ": no row with bounds";
   }
+  return worst;
+}
+
+// Noise type along each table's own tau sequence (the carry-forward depends on it); returns
+// the agreement of the table's noise-type column, prints it and the rows that differ.
+double noise_agreement(const Dataset& d, const Table& t, int& rows) {
+  const auto table = noise_test::read_stable32(t.file);
+  std::vector<long long> ms;
+  for (const auto& r : table) ms.push_back(r.m);
+  const auto ids = identify_noise(d.phase, d.type, t.e, ms);
+  int equal = 0;
+  std::string differ;
+  for (std::size_t i = 0; i < table.size(); ++i) {
+    if (ids[i].alpha == table[i].alpha) {
+      ++equal;
+    } else {
+      char b[96];
+      std::snprintf(b, sizeof b, " m=%lld:%d/%d(%s)", table[i].m, table[i].alpha, ids[i].alpha, std::string(ids[i].method).c_str());
+      differ += b;
+    }
+  }
+  rows = static_cast<int>(table.size());
+  std::printf("  noise type %-45s %3d of %3d equal%s%s\n", t.file.c_str(), equal, rows, differ.empty() ? "" : "; Stable32/ours:",
+              differ.substr(0, 400).c_str());
+  return rows > 0 ? static_cast<double>(equal) / rows : 0.0;
 }
 
 }  // namespace
@@ -162,27 +192,293 @@ TEST(Stable32, Totdev_bias_correction_in_the_automatic_curve) {
   }
 }
 
-TEST(Stable32, Confidence_bounds_and_noise_type_on_octave_rows) {
+// Every row of the tables that print bounds (PHASE.DAT and OCXO octave runs, 7 estimators
+// each): with Stable32's noise type, the bounds at erf(1/sqrt(2)) with Stable32's chi-squared
+// quantiles are within 3e-4 of the printed ones. The exact quantiles (or the literal 0.683)
+// miss by up to 4e-4 (5.6e-4) on the rows with EDF above 100, which this also checks.
+TEST(Stable32, Confidence_bounds_on_every_row_that_prints_them) {
   REQUIRE_SHARED("allan/ocxo/ocxo_frequency.txt");
   REQUIRE_SHARED("allan/phasedat/PHASE.DAT");
-  int total = 0, equal = 0;
-  expect_bounds(phase_dat(), kPhaseOctave, total, equal);
-  expect_bounds(ocxo(), kOcxoOctave, total, equal);
-  std::printf("noise type equal to Stable32 on %d of %d octave rows\n", equal, total);
-  EXPECT_EQ(total, 147);  // the rows with bounds in the 14 octave tables (56 PHASE.DAT + 91 OCXO)
-  EXPECT_GE(equal, 0.95 * total);
+  const Dataset p = phase_dat(), o = ocxo();
+  int rows = 0, rows_exact = 0;
+  const double worst = std::max(max_bound_error(p, kPhaseOctave, Chi2Method::kStable32, rows),
+                                max_bound_error(o, kOcxoOctave, Chi2Method::kStable32, rows));
+  const double worst_exact = std::max(max_bound_error(p, kPhaseOctave, Chi2Method::kExact, rows_exact),
+                                      max_bound_error(o, kOcxoOctave, Chi2Method::kExact, rows_exact));
+  std::printf("bounds on %d rows: max relative error %.3g (exact chi-squared quantiles: %.3g)\n", rows, worst, worst_exact);
+  EXPECT_EQ(rows, 57 + 90);  // 6 x 8 + 9 PHASE.DAT rows, 12 + 13 + 13 + 12 + 13 + 13 + 14 OCXO rows
+  EXPECT_GT(worst_exact, 3e-4);
 }
 
+// The noise-type column of every table, each along its own tau sequence: >= 98 % equal.
+// Two columns are not Stable32 1.60 noise identifications and are checked for what they are:
+//  - OCXO TOTDEV all-tau (".003" run without bounds): alpha 0 on all 310 rows, m = 1 included,
+//    where every other table of the same data (TOTDEV octave too) has 1: a placeholder.
+//  - PHASE.DAT TOTDEV all-tau (no version line, allantools took these from Stable32 1.53)
+//    identifies m = 127..239 with 4 to 7 averages, where the 1.60 octave run carries m = 128
+//    and 256 forward (0, where B1 on 7 averages says 1); 1.60 is followed: >= 89 % there.
+TEST(Stable32, Noise_type_on_every_row_of_every_table) {
+  REQUIRE_SHARED("allan/ocxo/ocxo_frequency.txt");
+  REQUIRE_SHARED("allan/phasedat/PHASE.DAT");
+  const Dataset p = phase_dat(), o = ocxo();
+  int total = 0;
+  auto check = [&](const Dataset& d, const std::vector<Table>& tables) {
+    for (const auto& t : tables) {
+      int rows = 0;
+      const double agree = noise_agreement(d, t, rows);
+      ASSERT_GT(rows, 0) << t.file;
+      total += rows;
+      if (t.file == "allan/phasedat/phase_dat_totdev.txt") {
+        EXPECT_GE(agree, 0.89) << t.file;
+      } else if (t.file == "allan/ocxo/stable32_totdev_alltau.txt") {
+        for (const auto& r : noise_test::read_stable32(t.file)) ASSERT_EQ(r.alpha, 0) << "m=" << r.m;
+      } else {
+        EXPECT_GE(agree, 0.98) << t.file;
+      }
+    }
+  };
+  check(p, kPhaseAll);
+  check(p, kPhaseOctave);
+  check(o, kOcxoAll);
+  check(o, kOcxoOctave);
+  EXPECT_EQ(total, 125 + 139 * 4 + 125 + 185 + 57 + 261 * 2 + 273 * 4 + 310 + 90);
+}
+
+// allan() end to end on the octave grids: noise type identified along the curve, bounds
+// within 3e-4 of Stable32's (as ratios to the deviation; TOTDEV bias-corrected as Stable32).
 TEST(Stable32, Automatic_bounds_follow_the_identified_noise) {
+  REQUIRE_SHARED("allan/ocxo/ocxo_frequency.txt");
+  REQUIRE_SHARED("allan/phasedat/PHASE.DAT");
+  int rows = 0;
+  double worst = 0;
+  for (int k = 0; k < 2; ++k) {
+    const Dataset d = k == 0 ? phase_dat() : ocxo();
+    for (const auto& t : k == 0 ? kPhaseOctave : kOcxoOctave) {
+      AllanOptions o;
+      o.estimator = t.e;
+      o.totdev_bias_correction = true;
+      const AllanCurve c = allan(d.phase, d.type, o);
+      const auto table = noise_test::read_stable32(t.file);
+      ASSERT_EQ(c.points.size(), table.size()) << t.file;
+      for (std::size_t i = 0; i < table.size(); ++i) {
+        const auto& r = table[i];
+        const auto& q = c.points[i];
+        ASSERT_EQ(q.m, r.m) << t.file;
+        EXPECT_EQ(q.alpha, r.alpha) << t.file << " m=" << r.m;
+        const double el = std::fabs((q.lo / q.dev) / (r.lo / r.dev) - 1), eh = std::fabs((q.hi / q.dev) / (r.hi / r.dev) - 1);
+        EXPECT_LT(el, 3e-4) << t.file << " m=" << r.m;
+        EXPECT_LT(eh, 3e-4) << t.file << " m=" << r.m;
+        worst = std::max({worst, el, eh});
+        ++rows;
+      }
+    }
+  }
+  std::printf("allan() octave curves: %d rows, max relative bound error %.3g\n", rows, worst);
+  EXPECT_EQ(rows, 147);
+}
+
+// ---- The rest of the Stable32 family (issue 13 item 3) ----
+
+namespace {
+
+struct TimeErrorRow {
+  long long m;
+  double tau_s;
+  long long n;
+  double value;
+};
+
+// Rows "AF Tau # value" of Stable32's MTIE and TIE rms tables.
+std::vector<TimeErrorRow> read_time_error(const std::string& relative) {
+  std::ifstream in(noise_test::shared_path(relative));
+  std::vector<TimeErrorRow> rows;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream s(line);
+    TimeErrorRow r{};
+    if (s >> r.m >> r.tau_s >> r.n >> r.value) rows.push_back(r);
+  }
+  return rows;
+}
+
+void expect_time_error(const std::string& file, bool is_mtie, std::size_t expected_rows) {
+  const std::vector<double> x = noise_test::read_column("allan/phasedat/PHASE.DAT");
+  ASSERT_EQ(x.size(), 1001u);
+  const auto rows = read_time_error(file);
+  ASSERT_EQ(rows.size(), expected_rows) << file;
+  std::vector<long long> ms;
+  for (const auto& r : rows) ms.push_back(r.m);
+  const auto got = is_mtie ? mtie(x, 1.0, ms) : tie_rms(x, 1.0, ms);
+  double worst = 0;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    EXPECT_EQ(got[i].n, rows[i].n) << file << " m=" << rows[i].m;
+    EXPECT_DOUBLE_EQ(got[i].tau_s, rows[i].tau_s) << file;
+    const double e = std::fabs(got[i].value / rows[i].value - 1);
+    EXPECT_LT(e, 1e-4) << file << " m=" << rows[i].m;  // 5 printed digits
+    worst = std::max(worst, e);
+  }
+  std::printf("%s: %zu rows, max relative error %.3g\n", file.c_str(), rows.size(), worst);
+}
+
+}  // namespace
+
+TEST(Stable32, Mtie_every_row) {
+  REQUIRE_SHARED("allan/phasedat/PHASE.DAT");
+  expect_time_error("allan/phasedat/phase_dat_mtie.txt", true, 9);
+}
+
+TEST(Stable32, Tie_rms_every_row) {
+  REQUIRE_SHARED("allan/phasedat/PHASE.DAT");
+  expect_time_error("allan/phasedat/phase_dat_tierms.txt", false, 139);
+}
+
+// MTIE by brute force (every window scanned) on a seeded random walk with a drift, all m.
+TEST(TimeError, Mtie_equals_brute_force_window_scan) {
+  std::vector<double> x(300);
+  unsigned s = 12345;
+  double v = 0;
+  for (auto& e : x) {
+    s = s * 1103515245u + 12345u;
+    v += (static_cast<double>(s >> 8) / 16777216.0 - 0.5) + 0.01;
+    e = v;
+  }
+  std::vector<long long> ms;
+  for (long long m = 1; m < 300; ++m) ms.push_back(m);
+  const auto got = mtie(x, 0.5, ms);
+  for (const auto& p : got) {
+    double worst = 0;
+    for (long long k = 0; k + p.m < 300; ++k) {
+      const auto b = x.begin() + k, e = x.begin() + k + p.m + 1;
+      worst = std::max(worst, *std::max_element(b, e) - *std::min_element(b, e));
+    }
+    ASSERT_EQ(p.value, worst) << "m=" << p.m;
+    ASSERT_EQ(p.n, 300 - p.m);
+  }
+  EXPECT_THROW(mtie(x, 0.5, std::vector<long long>{300}), std::invalid_argument);
+  x[7] = std::nan("");
+  EXPECT_THROW(tie_rms(x, 0.5, std::vector<long long>{1}), std::invalid_argument);
+}
+
+// MTOTDEV / TTOTDEV on PHASE.DAT: every row of the all-tau tables (158 each), n exactly,
+// deviation within 1e-4 (5 printed digits); the octave and decade rows likewise. The
+// all-tau tables come from Stable32 1.53, which divided the variance by the bias of the
+// row's noise type (0.73 for white rate: m = 1 prints 0.24185 there, 0.20664 in 1.60).
+TEST(Stable32, Mtotdev_and_ttotdev_every_row) {
   REQUIRE_SHARED("allan/phasedat/PHASE.DAT");
   const Dataset d = phase_dat();
-  AllanOptions o;
-  const AllanCurve c = allan(d.phase, d.type, o);
-  const auto rows = noise_test::read_stable32("allan/phasedat/phase_dat_oadev_octave.txt");
-  ASSERT_EQ(c.points.size(), rows.size());
-  for (std::size_t i = 0; i < rows.size(); ++i) {
-    EXPECT_EQ(c.points[i].m, rows[i].m);
-    EXPECT_NEAR(c.points[i].lo / rows[i].lo, 1.0, 1e-3) << "m=" << rows[i].m;
-    EXPECT_NEAR(c.points[i].hi / rows[i].hi, 1.0, 1e-3) << "m=" << rows[i].m;
+  const struct {
+    const char* file;
+    bool time;
+    std::size_t rows;
+    bool biased;
+  } tables[] = {
+      {"allan/phasedat/phase_dat_mtotdev.txt", false, 158, true},
+      {"allan/phasedat/phase_dat_ttotdev_all.txt", true, 158, true},
+      {"allan/phasedat/phase_dat_mtotdev_octave.txt", false, 5, false},
+      {"allan/phasedat/phase_dat_ttotdev_octave.txt", true, 5, false},
+      {"allan/phasedat/phase_dat_mtotdev_decade.txt", false, 8, false},
+      {"allan/phasedat/phase_dat_ttotdev_decade.txt", true, 8, false},
+  };
+  for (const auto& t : tables) {
+    const auto rows = noise_test::read_stable32(t.file);
+    ASSERT_EQ(rows.size(), t.rows) << t.file;
+    std::vector<long long> ms;
+    for (const auto& r : rows) ms.push_back(r.m);
+    const auto got = t.time ? ttotdev(d.phase, ms) : mtotdev(d.phase, ms);
+    double worst = 0;
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      EXPECT_EQ(got[i].n, rows[i].n) << t.file << " m=" << rows[i].m;
+      const double dev = t.biased ? got[i].dev / std::sqrt(mtotvar_bias(rows[i].alpha)) : got[i].dev;
+      const double e = std::fabs(dev / rows[i].dev - 1);
+      EXPECT_LT(e, 1e-4) << t.file << " m=" << rows[i].m;
+      worst = std::max(worst, e);
+    }
+    std::printf("%s: %zu rows, max relative error %.3g\n", t.file, rows.size(), worst);
   }
+}
+
+// Rows that Stable32 wrote but commented out ("#   32 3.2000e+01 ..."), e.g. the octave
+// rows from m = 32 of the MTOTDEV/TTOTDEV/HTOTDEV runs.
+std::vector<Stable32Row> read_commented_rows(const std::string& relative) {
+  std::ifstream in(noise_test::shared_path(relative));
+  std::vector<Stable32Row> rows;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.size() < 2 || line[0] != '#') continue;
+    std::istringstream s(line.substr(1));
+    Stable32Row r{};
+    if (s >> r.m >> r.tau_s >> r.n >> r.alpha >> r.lo >> r.dev >> r.hi) rows.push_back(r);
+  }
+  return rows;
+}
+
+// HTOTDEV on PHASE.DAT, Stable32 1.60 octave runs with and without its bias correction
+// (5 rows each, and the 4 rows from m = 32 that the files carry commented out): n exactly,
+// deviation within 1e-4. The corrected run divides the variance by htotvar_bias(alpha)
+// from m = 2 (m = 1 is plain HDEV, identical in both files).
+TEST(Stable32, Htotdev_with_and_without_bias_correction) {
+  REQUIRE_SHARED("allan/phasedat/PHASE.DAT");
+  const Dataset d = phase_dat();
+  for (const bool bias : {false, true}) {
+    const std::string file = bias ? "allan/phasedat/phase_dat_htotdev_octave.txt" : "allan/phasedat/phase_dat_htotdev_octave_nobias.txt";
+    auto rows = noise_test::read_stable32(file);
+    ASSERT_EQ(rows.size(), 5u) << file;
+    const auto more = read_commented_rows(file);  // m = 32 .. 256
+    ASSERT_EQ(more.size(), 4u) << file;
+    rows.insert(rows.end(), more.begin(), more.end());
+    std::vector<long long> ms;
+    for (const auto& r : rows) ms.push_back(r.m);
+    const auto got = htotdev(d.phase, ms);
+    double worst = 0;
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      EXPECT_EQ(got[i].n, rows[i].n) << file << " m=" << rows[i].m;
+      const double dev = bias && rows[i].m > 1 ? got[i].dev / std::sqrt(htotvar_bias(rows[i].alpha)) : got[i].dev;
+      const double e = std::fabs(dev / rows[i].dev - 1);
+      EXPECT_LT(e, 1e-4) << file << " m=" << rows[i].m;
+      worst = std::max(worst, e);
+    }
+    std::printf("%s: %zu rows, max relative error %.3g\n", file.c_str(), rows.size(), worst);
+  }
+}
+
+// THEO1 on PHASE.DAT against Stable32 1.60 with alpha = 0 (no bias correction): every even
+// m of the all-tau table (181 rows) and the decade rows (7), n and tau exactly, deviation
+// within 1e-4. ("Thêo1 #" is printed as a float: 4.9550e+03.)
+TEST(Stable32, Theo1_every_row) {
+  REQUIRE_SHARED("allan/phasedat/PHASE.DAT");
+  const Dataset d = phase_dat();
+  for (const auto& [file, expected] : std::vector<std::pair<std::string, std::size_t>>{
+           {"allan/phasedat/phase_dat_theo1_alpha0.txt", 181}, {"allan/phasedat/phase_dat_theo1_alpha0_decade.txt", 7}}) {
+    std::ifstream in(noise_test::shared_path(file));
+    std::vector<long long> ms;
+    std::vector<double> taus, ns, devs;
+    std::string line;
+    while (std::getline(in, line)) {
+      if (line.empty() || line[0] == '#') continue;
+      std::istringstream s(line);
+      long long m;
+      double tau, n, lo, dev, hi;
+      int alpha;
+      if (s >> m >> tau >> n >> alpha >> lo >> dev >> hi) {
+        ASSERT_EQ(alpha, 0) << file;
+        ms.push_back(m);
+        taus.push_back(tau);
+        ns.push_back(n);
+        devs.push_back(dev);
+      }
+    }
+    ASSERT_EQ(ms.size(), expected) << file;
+    const auto got = theo1(d.phase, ms);
+    double worst = 0;
+    for (std::size_t i = 0; i < ms.size(); ++i) {
+      EXPECT_NEAR(static_cast<double>(got[i].n), ns[i], 1e-4 * ns[i]) << file << " m=" << ms[i];
+      EXPECT_DOUBLE_EQ(got[i].tau_s, taus[i]) << file << " m=" << ms[i];
+      const double e = std::fabs(got[i].dev / devs[i] - 1);
+      EXPECT_LT(e, 1e-4) << file << " m=" << ms[i];
+      worst = std::max(worst, e);
+    }
+    std::printf("%s: %zu rows, max relative error %.3g\n", file.c_str(), ms.size(), worst);
+  }
+  EXPECT_THROW(theo1(d.phase, std::vector<long long>{11}), std::invalid_argument);
 }
