@@ -13,7 +13,7 @@
 #include "imualign/core/errors.hpp"
 #include "imualign/noise/allan.hpp"
 #include "imualign/noise/channel_csv.hpp"
-#include "imualign/noise/kalibr.hpp"
+#include "imualign/io/kalibr_imu.hpp"
 
 using namespace imualign;
 using namespace imualign::noise;
@@ -77,12 +77,12 @@ TEST(AllanOverflow, ArrayRefusesTheSampleAndLargeSafeDataStayFinite) {
 }
 
 TEST(AllanOverflow, KalibrYamlKeepsItsCommentOnOneLineAndRefusesNonFinite) {
-  KalibrImu k;
+  io::KalibrImu k;
   k.update_rate_hz = 200;
   k.gyroscope_noise_density = 1e-4;
-  const std::string y = kalibr_imu_yaml(k, "from a\nrostopic: /evil");
+  const std::string y = io::kalibr_imu_yaml(k, "from a\nrostopic: /evil");
   EXPECT_EQ(y.find("\nrostopic: /evil"), std::string::npos) << y;
-  EXPECT_NE(y.find("# from a\\x0arostopic: /evil\n"), std::string::npos) << y;
+  EXPECT_NE(y.find("# from a\n# rostopic: /evil\n"), std::string::npos) << y;  // every comment line stays a comment
   k.gyroscope_random_walk = std::nan("");
-  EXPECT_THROW((void)kalibr_imu_yaml(k), std::invalid_argument);
+  EXPECT_THROW((void)io::kalibr_imu_yaml(k), std::invalid_argument);
 }
