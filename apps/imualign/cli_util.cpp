@@ -147,12 +147,13 @@ const Files& files_of(const std::string& command) {
       {"impact", {{"--model", "--budget"}, {}}},
       {"allowable", {{}, {}}},
       {"plan", {{"--allan-csv", "--nominal-model"}, {"--schedule-out"}}},
-      {"calibrate-accel", {{"--imucal", "--log"}, {}}},
+      {"calibrate-accel", {{"--imucal", "--log"}, {"--out"}}},
+      {"combine", {{"--gyro", "--accel"}, {"--out"}}},
       {"field-calibrate",
        {{"--log", "--imu-tk-acc", "--imu-tk-gyro", "--compare-imu-tk-acc", "--compare-imu-tk-gyro"}, {"--out"}}},
       {"segment", {{"--log", "--imu-tk-acc", "--imu-tk-gyro"}, {"--out"}}},
       {"report", {{"--calibration", "--budget", "--allan"}, {"--out"}}},
-      {"export", {{"--calibration"}, {"--out"}}},
+      {"export", {{"--calibration", "--noise"}, {"--out"}}},
       {"allan", {{"--in"}, {"--out", "--kalibr"}}},
   };
   static const Files none;
