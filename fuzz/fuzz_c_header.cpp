@@ -22,6 +22,11 @@
 #include "imualign/io/c_header.hpp"
 #include "imualign/io/calibration_file.hpp"
 
+// The firmware header the generated one is used with (fuzz/CMakeLists.txt defines it).
+#ifndef IMUALIGN_RUNTIME_HEADER
+#error "IMUALIGN_RUNTIME_HEADER must name include/imualign/runtime/correct.hpp"
+#endif
+
 extern char** environ;
 
 namespace {
@@ -30,7 +35,8 @@ char g_dir[64];
 
 void remove_scratch() {
   const std::string d = g_dir;
-  ::unlink((d + "/imualign_gyro_calibration.h").c_str());
+  ::unlink((d + "/imualign_fuzz_d.h").c_str());
+  ::unlink((d + "/imualign_fuzz_f.h").c_str());
   ::unlink((d + "/user.c").c_str());
   ::rmdir(d.c_str());
 }
@@ -88,36 +94,50 @@ const char* env_or(const char* name, const char* fallback) {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   imualign::fuzz::MemFile in(data, size);
-  imualign::io::CalibrationFile cal;
+  imualign::ImuCalibration cal;
   try {
-    cal = imualign::io::read_calibration_file(in.path());
+    cal = imualign::io::read_imu_calibration(in.path());
   } catch (const imualign::InputError&) {
     return 0;  // refused by the reader: nothing to export
   }
+  std::string method;
+  if (cal.gyro) method += cal.gyro->provenance.method;
+  if (cal.accel) method += " " + cal.accel->provenance.method;
   imualign::io::CHeaderOptions o;
-  o.source = std::string(reinterpret_cast<const char*>(data), size < 512 ? size : 512) + " method " + cal.method;
-  std::string header;
+  o.source = std::string(reinterpret_cast<const char*>(data), size < 512 ? size : 512) + " method " + method;
+  std::string header_d, header_f;
   try {
-    header = imualign::io::calibration_c_header(cal.model, o);
+    o.name = "imualign_fuzz_d";
+    header_d = imualign::io::imu_calibration_c_header(cal, o);
+    o.name = "imualign_fuzz_f";
+    o.scalar = imualign::io::HeaderScalar::kFloat;
+    header_f = imualign::io::imu_calibration_c_header(cal, o);
   } catch (const std::invalid_argument&) {
-    return 0;  // refused with a message (a number beyond float)
+    return 0;  // refused with a message (a number beyond float, a non-finite value)
   } catch (const imualign::GeometryError&) {
     return 0;  // singular M
   }
   const std::string dir = scratch_dir();
-  const std::string h = dir + "/imualign_gyro_calibration.h";
   const std::string c = dir + "/user.c";
-  if (!write_text(h, header)) __builtin_trap();
-  // A user that includes the header and reads every symbol, as firmware would.
-  if (!write_text(c, "#include \"imualign_gyro_calibration.h\"\n"
-                     "float imualign_fuzz_use(void);\n"
-                     "float imualign_fuzz_use(void) { return imualign_gyro_A[0][0] + imualign_gyro_bias_dps[0]; }\n")) {
+  // A user that includes the header and builds both initializers with the runtime's types,
+  // as firmware would.
+  const std::string user = std::string("#include \"") + IMUALIGN_RUNTIME_HEADER + "\"\n" +
+                           "#include \"imualign_fuzz_d.h\"\n#include \"imualign_fuzz_f.h\"\n"
+                           "double imualign_fuzz_use(void);\n"
+                           "double imualign_fuzz_use(void) {\n"
+                           "  static const imualign_imu_calibration_d d = IMUALIGN_FUZZ_D_IMU_CALIBRATION_D;\n"
+                           "  static const imualign_imu_calibration_f f = IMUALIGN_FUZZ_F_IMU_CALIBRATION_F;\n"
+                           "  return d.gyro.A[0][0] + d.accel.bias[0] + d.K_ga[2][2] + f.gyro.A[1][1] + d.has_gyro;\n"
+                           "}\n";
+  if (!write_text(dir + "/imualign_fuzz_d.h", header_d) || !write_text(dir + "/imualign_fuzz_f.h", header_f) ||
+      !write_text(c, user)) {
     __builtin_trap();
   }
   const bool c_ok = compiles(env_or("IMUALIGN_FUZZ_CC", "cc"), "c", "-std=c99", c);
   const bool cxx_ok = compiles(env_or("IMUALIGN_FUZZ_CXX", "c++"), "c++", "-std=c++17", c);
   if (!c_ok || !cxx_ok) {
-    std::fprintf(stderr, "fuzz_c_header: the generated header does not compile (%s):\n%s\n", c_ok ? "C++" : "C", header.c_str());
+    std::fprintf(stderr, "fuzz_c_header: the generated header does not compile (%s):\n%s\n", c_ok ? "C++" : "C",
+                 header_d.c_str());
     __builtin_trap();
   }
   return 0;

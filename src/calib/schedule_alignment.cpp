@@ -259,7 +259,11 @@ ScheduleAlignment align_schedule(const io::GyroLog& log, const sim::RateTableSch
     // Gauss-Newton on tau with M and b refitted at each step, at full resolution.
     const Eigen::Vector3d& wgt = pf.weights();
     double last_step = std::numeric_limits<double>::infinity();
-    for (int it = 0; it < 12 && why.str().empty(); ++it) {
+    // Samples move in and out of the ramps as tau changes, so the Gauss-Newton step can
+    // cycle between two values; a step that reverses the previous one is halved (and every
+    // later one with it), which settles the cycle between its ends.
+    double damping = 1.0, previous_step = 0.0;
+    for (int it = 0; it < 40 && why.str().empty(); ++it) {
       const Fit f = pf.fit(tau, 1);
       if (f.n < 8) break;
       const Eigen::Matrix3d M = f.X.topRows<3>().transpose();
@@ -298,6 +302,9 @@ ScheduleAlignment align_schedule(const io::GyroLog& log, const sim::RateTableSch
       double step = -B / A;
       const double cap = min_ramp / 4.0;
       step = std::clamp(step, -cap, cap);
+      if (step * previous_step < 0) damping *= 0.5;
+      previous_step = step;
+      step *= damping;
       tau += step;
       al.sigma_offset_s = 1.0 / std::sqrt(A);
       last_step = std::fabs(step);

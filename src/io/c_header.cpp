@@ -31,7 +31,8 @@ class Literals {
     std::string s;
     if (float_) {
       if (std::abs(v) > static_cast<double>(FLT_MAX)) {
-        throw std::invalid_argument("c-header: " + what + " = " + std::to_string(v) + " is outside the float range; use --c-type double");
+        throw std::invalid_argument("c-header: " + what + " = " + detail::shortest_round_trip(v) +
+                                    " is outside the float range (|x| <= 3.40282347e+38); use --c-type double");
       }
       // The shortest text that reads back to the float nearest v (at most 9 digits).
       s = detail::shortest_round_trip(static_cast<double>(static_cast<float>(v)), true);
@@ -69,18 +70,25 @@ class Literals {
 }  // namespace
 
 std::string c_comment_text(const std::string& text) {
+  // Control characters, non-ASCII bytes, backslashes and the second character of "*/",
+  // "/*" and "??" become \xNN: no string can end the comment, open a nested one, form a
+  // trigraph or splice lines.
+  static const char* kHex = "0123456789abcdef";
   std::string out;
-  for (std::size_t i = 0; i < text.size(); ++i) {
-    const auto u = static_cast<unsigned char>(text[i]);
-    const char next = i + 1 < text.size() ? text[i + 1] : '\0';
-    if (u < 0x20 || u >= 0x7f) {
-      out += '?';
-    } else if ((text[i] == '*' && next == '/') || (text[i] == '/' && next == '*') || (text[i] == '?' && next == '?')) {
-      out += text[i];
-      out += ' ';
-    } else {
-      out += text[i];
+  out.reserve(text.size());
+  char prev = '\0';
+  for (char ch : text) {
+    const auto u = static_cast<unsigned char>(ch);
+    const bool breaks_comment = (prev == '*' && ch == '/') || (prev == '/' && ch == '*') || (prev == '?' && ch == '?');
+    if (u < 0x20 || u >= 0x7f || ch == '\\' || breaks_comment) {
+      out += "\\x";
+      out += kHex[u >> 4];
+      out += kHex[u & 15];
+      prev = '\0';  // an escaped character cannot pair with the next one
+      continue;
     }
+    out += ch;
+    prev = ch;
   }
   return out;
 }

@@ -142,11 +142,11 @@ files_case(allan_1_797e308 EXIT 1 COPY "${files_cat}/files_allan_1_797e308.csv=>
   MUST_NOT_EXIST curve.csv ARGS allan --in log.csv --out curve.csv --kalibr k.yaml
   STDERR_HAS "log.csv:102:11: column 'gyro_y_dps': sample 1.797e308 is too large for the noise analysis")
 files_case(export_bias_beyond_float EXIT 1 COPY "${files_cat}/files_cal_bias_beyond_float.json=>cal.json" INPUTS cal.json
-  MUST_NOT_EXIST out.h ARGS export --calibration cal.json --format c-header --out out.h
-  STDERR_HAS "C header: bias_dps[0] = 1.0000000000000001e+300 is outside the range of float (|x| <= 3.40282347e+38); refusing to write it")
-files_case(export_method_breaks_comment COPY "${files_cat}/files_cal_method_breaks_comment.json=>cal.json" INPUTS cal.json
-  MUST_EXIST out.h
-  SHELL "@EXE@ export --calibration cal.json --format c-header --out out.h && cc -Wall -Wextra -Werror -pedantic -fsyntax-only -x c out.h && c++ -Wall -Wextra -Werror -pedantic -fsyntax-only -x c++ out.h && grep -q 'least-squares \\*\\\\x2f int evil' out.h")
+  MUST_NOT_EXIST out.h ARGS export --calibration cal.json --format c-header --c-type float --out out.h
+  STDERR_HAS "c-header: gyro bias = 1e+300 is outside the float range (|x| <= 3.40282347e+38); use --c-type double")
+files_case(export_method_breaks_comment COPY "${files_cat}/files_cal_method_breaks_comment.json=>cal.json"
+  "${files_cat}/files_use_header.c=>use.c" INPUTS cal.json MUST_EXIST out.h
+  SHELL "@EXE@ export --calibration cal.json --format c-header --out out.h && cc -Wall -Wextra -Werror -pedantic -fsyntax-only -x c use.c && c++ -Wall -Wextra -Werror -pedantic -fsyntax-only -x c++ use.c && grep -q 'least-squares \\*\\\\x2f int evil' out.h")
 
 # --- 1.797e308 where the other writers could overflow: refused, or every number written is
 # finite (no inf, nan or null in the outputs).
@@ -166,13 +166,13 @@ files_case(out_proc_self_fd_pipe COPY "${files_cat}/cal_identity.json=>cal.json"
 # --- Non-finite numbers on the command line are refused before they reach a writer (inf is
 # accepted only where it means "no limit": allowable --error-limit-*).
 files_case(simulate_nan_bias EXIT 1 ARGS simulate --schedule ${files_six} --bias-dps nan,0,0 --out s.csv --quiet
-  MUST_NOT_EXIST s.csv STDERR_HAS "imualign simulate: error: --bias-dps: expected finite numbers; found 'nan,0,0'")
+  MUST_NOT_EXIST s.csv STDERR_HAS "imualign simulate: error: --bias-dps: expected three comma-separated numbers like 1,0,0; found 'nan,0,0' (expected a finite number, found 'nan')")
 files_case(simulate_inf_vibration EXIT 1 ARGS simulate --schedule ${files_six} --vibration-dps 0,inf,0 --out s.csv --quiet
-  MUST_NOT_EXIST s.csv STDERR_HAS "--vibration-dps: expected finite numbers; found '0,inf,0'")
+  MUST_NOT_EXIST s.csv STDERR_HAS "--vibration-dps: expected three comma-separated numbers like 1,0,0; found '0,inf,0' (expected a finite number, found 'inf')")
 files_case(impact_inf_matrix EXIT 1 ARGS impact --rate-dps 0,0,30 --sensitivity-matrix 1,0,0,0,1,0,0,0,inf --json
-  STDERR_HAS "--sensitivity-matrix: expected finite numbers; found '1,0,0,0,1,0,0,0,inf'")
-files_case(accel_nan_gravity EXIT 1 ARGS calibrate-accel --log ${files_cat}/imu_tiny.csv --gravity-m-s2 nan
-  STDERR_HAS "imualign calibrate-accel: error: --gravity-m-s2: expected a finite number, found 'nan'")
-files_case(allan_overflowing_flag EXIT 1 COPY "${files_cat}/log_one_row.csv=>log.csv" INPUTS log.csv MUST_NOT_EXIST c.csv
+  STDERR_HAS "--sensitivity-matrix: expected 9 comma-separated numbers; found '1,0,0,0,1,0,0,0,inf' (expected a finite number, found 'inf')")
+files_case(accel_nan_gravity EXIT 2 ARGS calibrate-accel --log ${files_cat}/imu_tiny.csv --gravity-m-s2 nan
+  STDERR_HAS "--gravity-m-s2: expected a finite number, found 'nan'")
+files_case(allan_overflowing_flag EXIT 2 COPY "${files_cat}/log_one_row.csv=>log.csv" INPUTS log.csv MUST_NOT_EXIST c.csv
   ARGS allan --in log.csv --fit-max-tau-s 1e999 --out c.csv
-  STDERR_HAS "imualign allan: error: --fit-max-tau-s: expected a finite number, found '1e999'")
+  STDERR_HAS "--fit-max-tau-s: expected a finite number, found '1e999' (beyond the range of a double, about 1.8e308)")

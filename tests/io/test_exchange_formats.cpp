@@ -439,9 +439,9 @@ TEST(ExchangeFormats, CHeaderEscapesCommentsAndRefusesBadNumbers) {
   o.source = "evil*/name/*?\?/\nnext\x01\xc3\xa9";
   const std::string h = io::imu_calibration_c_header(cal, o);
   EXPECT_EQ(h.find("*/ #error"), std::string::npos);
-  EXPECT_THAT(h, HasSubstr("body * / #error x"));
-  EXPECT_THAT(h, HasSubstr("evil* /name/ *? ?/?next???"));
-  EXPECT_EQ(io::c_comment_text("a*/b/*c??d"), "a* /b/ *c? ?d");
+  EXPECT_THAT(h, HasSubstr("body *\\x2f #error x"));
+  EXPECT_THAT(h, HasSubstr("evil*\\x2fname/\\x2a?\\x3f/\\x0anext\\x01\\xc3\\xa9"));
+  EXPECT_EQ(io::c_comment_text("a*/b/*c??d"), "a*\\x2fb/\\x2ac?\\x3fd");
   // Every "*/" in the header closes one of the comments the writer opened.
   std::size_t opens = 0, closes = 0;
   for (std::size_t p = h.find("/*"); p != std::string::npos; p = h.find("/*", p + 2)) ++opens;

@@ -148,12 +148,13 @@ TEST(FilesGuard, CHeaderRefusesNumbersBeyondFloat) {
   TriadModel m;
   m.M.setIdentity();
   m.b_rad_s = Eigen::Vector3d(1e300, 0, 0);
+  io::CHeaderOptions as_float;
+  as_float.scalar = io::HeaderScalar::kFloat;  // doubles (the default) hold 1e300
   try {
-    (void)io::calibration_c_header(m);
-    ADD_FAILURE() << "a bias beyond float must be refused";
+    (void)io::calibration_c_header(m, as_float);
+    ADD_FAILURE() << "a bias beyond float must be refused in a float header";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("bias_dps[0] = "), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("outside the range of float"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("outside the float range"), std::string::npos) << e.what();
   }
   m.b_rad_s = Eigen::Vector3d(0.001, 0, 0);
   io::CHeaderOptions o;

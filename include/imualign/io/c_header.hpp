@@ -34,8 +34,9 @@ struct CHeaderOptions {
   HeaderScalar scalar = HeaderScalar::kDouble;  // double: bit for bit with `apply`
 };
 
-// Text safe inside a C block comment: "*/" and "/*" broken by a space, "??" (trigraphs)
-// broken by a space, control characters and non-ASCII bytes replaced by '?'.
+// Text safe inside a C block comment: control characters, non-ASCII bytes, backslashes and
+// the second character of "*/", "/*" and "??" are written as \xNN, so no string (a path, a
+// method, a note) can end the comment, open a nested one, form a trigraph or splice lines.
 std::string c_comment_text(const std::string& text);
 
 // Throws std::invalid_argument for a name that is not a C identifier, for a non-finite
