@@ -153,6 +153,39 @@ Case accel_least_squares_case() {
   return c;
 }
 
+// Six-position (Ferraris accelerometer part through the common static path): the six
+// faces x_p, x_a, ... (f = +-g along each axis), a general M_a (below-diagonal terms too).
+Case accel_six_position_case() {
+  TriadModel truth = accel_truth_model();
+  truth.M(1, 0) = 0.004;
+  truth.M(2, 1) = -0.003;
+  std::mt19937_64 rng(17);
+  const double sigma_sample = 0.02, g = 9.80665;
+  const std::size_t count = 400;
+  const char* const labels[] = {"x_p", "x_a", "y_p", "y_a", "z_p", "z_a"};
+  std::vector<calib::StaticInterval> poses;
+  for (int h = 0; h < 6; ++h) {
+    calib::StaticInterval p;
+    p.first = count * static_cast<std::size_t>(h);
+    p.count = count;
+    p.t_begin_s = 5.0 * h;
+    p.t_end_s = p.t_begin_s + 4.0;
+    p.label = labels[h];
+    const Eigen::Vector3d f = (h % 2 == 0 ? g : -g) * Eigen::Matrix3d::Identity().col(h / 2);
+    p.mean_accel_m_s2 = truth.measure(f) + noise3(rng, sigma_sample / std::sqrt(double(count)));
+    p.accel_var_m2_s4 = Eigen::Vector3d::Constant(sigma_sample * sigma_sample);
+    p.accel_cov_of_mean_m2_s4 = Eigen::Matrix3d::Identity() * sigma_sample * sigma_sample / double(count);
+    poses.push_back(p);
+  }
+  calib::AccelStaticOptions o;
+  o.method = calib::AccelMethod::kSixPosition;
+  o.gravity_m_s2 = g;
+  Case c{"accel_six_position", {}, std::nullopt, truth};
+  c.calibration.frame = "fixture";
+  c.calibration.accel = calib::calibrate_accel_static(poses, o).estimate;
+  return c;
+}
+
 Case field_case() {
   const auto o = test::field_truth(24, 15);
   const auto sim = sim::simulate_imu_poses(o);
@@ -351,9 +384,10 @@ const std::vector<std::function<Case()>> kCases = {
     angle_case,
     rigid_case,
     accel_least_squares_case,
+    accel_six_position_case,
     field_case,
     ferraris_case};
-const char* const kNames[] = {"least_squares", "opposite_pairs", "single_axis", "angle", "rigid", "accel_least_squares", "field", "ferraris"};
+const char* const kNames[] = {"least_squares", "opposite_pairs", "single_axis", "angle", "rigid", "accel_least_squares", "accel_six_position", "field", "ferraris"};
 std::string case_name(const ::testing::TestParamInfo<std::function<Case()>>& info) { return kNames[info.index]; }
 
 INSTANTIATE_TEST_SUITE_P(Issue11, EveryCalibrationMethod, ::testing::ValuesIn(kCases), case_name);
