@@ -2,7 +2,6 @@
 // equipment (Tedaldi et al. 2014). Optional comparison with an imu_tk result.
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <string>
 
 #include "calibrate_output.hpp"
@@ -14,6 +13,7 @@
 #include "imualign/io/atomic_file.hpp"
 #include "imualign/io/model_json.hpp"
 #include "imualign/io/imu_log.hpp"
+#include "imualign/io/imu_tk.hpp"
 
 namespace imualign::cli {
 namespace {
@@ -27,18 +27,6 @@ struct FieldFlags {
   double suspect_p_value = kDefaultSuspectPValue;
   double accel_model_error_m_s2 = 0.0, gyro_model_error_deg = 0.0;
 };
-
-// imu_tk's .calib text: T (3x3), K (3x3 diagonal), B (3).
-void read_imu_tk_calib(const std::string& path, Eigen::Matrix3d& T, Eigen::Vector3d& K, Eigen::Vector3d& B) {
-  std::ifstream in(path);
-  double v[21];
-  for (int i = 0; i < 21; ++i) {
-    if (!(in >> v[i])) throw InputError(path, 0, 0, "expected imu_tk's .calib layout: 9 numbers of T, 9 of K, 3 of B");
-  }
-  T << v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7], v[8];
-  K << v[9], v[13], v[17];
-  B << v[18], v[19], v[20];
-}
 
 void print_metrics(const char* name, const calib::FieldMetrics& m) {
   std::printf("  %-10s rms(|a| - g) %.6f m/s^2   gravity-direction error between poses: rms %.4f deg, max %.4f deg\n", name,
@@ -86,12 +74,9 @@ int run_field(const FieldFlags& f) {
   std::printf("Quality over the static intervals\n");
   print_metrics("imualign", r.metrics);
   if (!f.compare_acc.empty() && !f.compare_gyro.empty()) {
-    Eigen::Matrix3d Ta, Tg;
-    Eigen::Vector3d Ka, Ba, Kg, Bg;
-    read_imu_tk_calib(f.compare_acc, Ta, Ka, Ba);
-    read_imu_tk_calib(f.compare_gyro, Tg, Kg, Bg);
-    print_metrics("imu_tk", calib::evaluate_field_calibration(log, r.statics.intervals, Ta * Ka.asDiagonal(), Ba,
-                                                              Tg * Kg.asDiagonal(), Bg, f.gravity_m_s2));
+    const io::ImuTkTriad ta = io::read_imu_tk_calib(f.compare_acc), tg = io::read_imu_tk_calib(f.compare_gyro);
+    print_metrics("imu_tk", calib::evaluate_field_calibration(log, r.statics.intervals, ta.A(), ta.B,
+                                                              tg.A(), tg.B, f.gravity_m_s2));
   }
   std::printf("Residual checks (condition numbers: accelerometer %.3g, gyro %.3g)\n", r.accel.estimate.condition_number,
               r.gyro.estimate.condition_number);
