@@ -41,7 +41,9 @@ bad_input(consumers_kalibr_zero_random_walk 1 export --noise consumers_allan_zer
   ": gyroscope_random_walk is 0 (not resolved by the Allan fit); Kalibr and OpenVINS need a positive value: record longer"
   --calibration ${cons_v1} --format kalibr)
 
-# The consumers' own parsers on the CLI's exports.
+# The consumers' own parsers on the CLI's exports: gyro-only (v1), two-sensor (v2),
+# accelerometer-only (v3), `combine` (v3) and the Ferraris `calibrate-accel --out` file
+# (v3 with K_ga, when ../shared/data is present), each checked against `imualign apply`.
 add_test(NAME cli.export.consumers_parse_back
   COMMAND /usr/bin/python3 ${IMUALIGN_SOURCE}/tests/cli/scripts/consumers_parse_back.py $<TARGET_FILE:imualign_cli>
           ${IMUALIGN_SOURCE} ${CLI_WORK}/consumers_parse_back "${IMUALIGN_OPENCV_READER}")
