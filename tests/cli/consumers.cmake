@@ -30,7 +30,8 @@ imualign_cli_test(NAME export.noise_not_used ARGS export --calibration ${cons_v1
   --out exp_unused.json EXIT 1 STDERR "--noise: only used by --format openvins and kalibr" MUST_NOT_EXIST exp_unused.json)
 imualign_cli_test(NAME export.noise_not_allan ARGS export --calibration ${cons_v1} --format kalibr --noise ${cons_v1}
   --out exp_not_allan.yaml EXIT 1 STDERR "imualign-allan" MUST_NOT_EXIST exp_not_allan.yaml)
-imualign_cli_test(NAME export.bad_format ARGS export --calibration ${cons_v1} --format matlab EXIT 2)
+imualign_cli_test(NAME export.bad_format ARGS export --calibration ${cons_v1} --format matlab EXIT 2
+  STDERR_HAS "--format: matlab not in {c-header,openvins,kalibr,imu-tk,imucal}")
 imualign_cli_test(NAME export.bad_name ARGS export --calibration ${cons_v1} --format c-header --name 9x --out bad.h
   EXIT 1 STDERR "not a C identifier" MUST_NOT_EXIST bad.h)
 
