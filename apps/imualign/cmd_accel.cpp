@@ -23,6 +23,7 @@ struct AccelFlags {
   bool rebuild_time = false;
   double suspect_p_value = kDefaultSuspectPValue;
   double model_error_m_s2 = 0.0;
+  std::string frame;  // empty: "fixture" (six-position, Ferraris), "accelerometer_triad" (least squares)
 };
 
 void print3(const char* name, const Eigen::Matrix3d& m) {
@@ -40,6 +41,7 @@ int run_accel(const AccelFlags& f) {
     o.rotation_angle = f.rotation_angle_deg;
     const auto r = calib::ferraris_calibration(calib::ferraris_regions(s.part, s.accel_raw, s.gyro_raw, s.path), o);
     ImuCalibration imu = calib::ferraris_imu_calibration(r, units::kRadPerDeg);  // --rotation-angle-deg
+    if (!f.frame.empty()) imu.frame = f.frame;  // the fixture's faces, named by the user
     const std::vector<InputDigest> inputs = digest_inputs({{"imucal_session", f.imucal}});
     imu.accel->provenance.inputs = imu.gyro->provenance.inputs = imu.gyro_g_sensitivity->provenance.inputs = inputs;
     write_calibration(f.out, io::imu_calibration_to_json(imu));
@@ -64,6 +66,11 @@ int run_accel(const AccelFlags& f) {
     return 0;
   }
   if (f.log.empty()) throw std::invalid_argument("give --imucal (Ferraris session) or --log (IMU CSV)");
+  if (!f.frame.empty() && calib::parse_accel_method(f.method) == calib::AccelMethod::kLeastSquares && f.frame != "accelerometer_triad") {
+    throw std::invalid_argument("--frame: least squares expresses the accelerometer in its own triad's frame "
+                                "(x axis, x-y plane), named 'accelerometer_triad'; a fixture frame such as '" + f.frame +
+                                "' needs the six-position method (poses labelled x_p..z_a) or --imucal");
+  }
   io::ImuLogReadOptions ro;
   ro.rebuild_time = f.rebuild_time;
   ro.gravity_check_m_s2 = f.gravity_m_s2;  // the units check against the local gravity
@@ -81,6 +88,7 @@ int run_accel(const AccelFlags& f) {
   // Least squares fixes the frame to the accelerometer triad (x axis, x-y plane); the
   // six-position poses define the fixture's axes.
   imu.frame = r.method == calib::AccelMethod::kLeastSquares ? "accelerometer_triad" : "fixture";
+  if (!f.frame.empty()) imu.frame = f.frame;
   imu.accel = r.estimate;
   io::CalibrationExtras extras;
   extras.accel = accel_extras(r);
@@ -123,6 +131,10 @@ Subcommand add_calibrate_accel(CLI::App& root) {
   app->add_option("--rotation-angle-deg", f->rotation_angle_deg, "Ferraris rotation angle (imucal: -360, clockwise)")->capture_default_str();
   app->add_flag("--rebuild-time", f->rebuild_time, "Rebuild uniform time from the median rate (coarse time stamps), checked");
   app->add_option("--out", f->out, "Write the calibration file (version 3) here; Ferraris: accelerometer, gyro and g-sensitivity");
+  app->add_option("--frame", f->frame,
+                  "Six-position and Ferraris: name of the frame the fixture's faces define (default 'fixture'). "
+                  "Name it as the gyro's frame (e.g. 'global', the platform a rate-table calibration maps into) "
+                  "when the fixture is that platform, so that 'combine' joins the two");
   add_suspect_p_value_option(app, f->suspect_p_value);
   app->add_option("--model-error-m-s2", f->model_error_m_s2,
                   "Residual check: unmodelled error accepted per pose (1 sigma of |f|, m/s^2)")

@@ -80,3 +80,8 @@ if(EXISTS ${IMUALIGN_SHARED_DATA}/imucal/annotated_session.csv)
     STDERR_HAS "spine_ferraris.json: accelerometer: this file already holds an accelerometer block"
     MUST_NOT_EXIST spine_ferraris_combined.json)
 endif()
+# calibrate-accel --frame: a fixture's frame can be named (six-position, Ferraris); least
+# squares keeps its own triad's frame, so naming it after the platform is refused.
+imualign_cli_test(NAME catalogue.spine_accel_frame_least_squares ARGS calibrate-accel --log ${sp}/imu_tiny.csv
+  --frame global --out spine_accel_frame.json EXIT 1 MUST_NOT_EXIST spine_accel_frame.json
+  STDERR_HAS "--frame: least squares expresses the accelerometer in its own triad's frame (x axis, x-y plane), named 'accelerometer_triad'; a fixture frame such as 'global' needs the six-position method (poses labelled x_p..z_a) or --imucal")
