@@ -52,6 +52,7 @@ int run(const AngleRigidFlags& f) {
   o.rigid = rigid;
   o.estimate_bias = f.estimate_bias;
   o.suspect_p_value = f.suspect_p_value;
+  o.scale_check.allow_unusual = f.allow_unusual_scale;
   calib::AngleRigidSession s = calib::calibrate_angle_rigid_log(log, table.segments, table.line, f.segments_table, o);
   s.estimate.provenance.inputs = digest_inputs({{"log", f.log}, {"segments_table", f.segments_table}});
   ImuCalibration imu;

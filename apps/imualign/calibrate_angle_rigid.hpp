@@ -14,6 +14,7 @@ struct AngleRigidFlags {
   bool json = false;
   double max_gap_factor = 1.5;
   double suspect_p_value = kDefaultSuspectPValue;  // residual check threshold
+  bool allow_unusual_scale = false;  // --allow-unusual-scale
 };
 
 int run_angle_rigid(const AngleRigidFlags& flags);

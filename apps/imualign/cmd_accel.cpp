@@ -23,6 +23,7 @@ struct AccelFlags {
   bool rebuild_time = false;
   double suspect_p_value = kDefaultSuspectPValue;
   double model_error_m_s2 = 0.0;
+  bool allow_unusual_scale = false;
 };
 
 void print3(const char* name, const Eigen::Matrix3d& m) {
@@ -73,6 +74,7 @@ int run_accel(const AccelFlags& f) {
   o.gravity_m_s2 = f.gravity_m_s2;
   o.suspect_p_value = f.suspect_p_value;
   o.model_error_m_s2 = f.model_error_m_s2;
+  o.scale_check.allow_unusual = f.allow_unusual_scale;
   calib::AccelStaticSession session = calib::calibrate_accel_log(log, o);
   session.result.estimate.provenance.inputs = digest_inputs({{"log", f.log}});
   const calib::AccelCalibration& r = session.result;
@@ -121,6 +123,7 @@ Subcommand add_calibrate_accel(CLI::App& root) {
   app->add_option("--sample-rate-hz", f->sample_rate_hz, "Sample rate of the imucal session");
   app->add_option("--gravity-m-s2", f->gravity_m_s2, "Local gravity")->capture_default_str()->check(CLI::PositiveNumber);
   app->add_option("--rotation-angle-deg", f->rotation_angle_deg, "Ferraris rotation angle (imucal: -360, clockwise)")->capture_default_str();
+  app->add_flag("--allow-unusual-scale", f->allow_unusual_scale, "Accept a scale factor outside [0.5, 2] (a raw-count calibration) instead of refusing it as a unit slip");
   app->add_flag("--rebuild-time", f->rebuild_time, "Rebuild uniform time from the median rate (coarse time stamps), checked");
   app->add_option("--out", f->out, "Write the calibration file (version 3) here; Ferraris: accelerometer, gyro and g-sensitivity");
   add_suspect_p_value_option(app, f->suspect_p_value);

@@ -36,6 +36,7 @@ struct CalibrateFlags {
   bool earth_rate = false;
   bool json = false;
   double suspect_p_value = kDefaultSuspectPValue;
+  bool allow_unusual_scale = false;
 };
 
 void print_summary(const CalibrateFlags& f, const io::GyroLog& log, const calib::RateTableSession& s) {
@@ -97,7 +98,7 @@ int run_calibrate(const CalibrateFlags& f) {
     }
     if (!f.schedule.empty()) throw std::invalid_argument("--schedule is for the rate-table methods; --method " + f.method + " reads --segments-table");
     return run_angle_rigid(
-        {f.method, f.log, f.segments_table, f.out, f.truth, f.estimate_bias, f.json, f.max_gap_factor, f.suspect_p_value});
+        {f.method, f.log, f.segments_table, f.out, f.truth, f.estimate_bias, f.json, f.max_gap_factor, f.suspect_p_value, f.allow_unusual_scale});
   }
   if (f.schedule.empty()) throw std::invalid_argument("--method " + f.method + " needs --schedule (the schedule JSON that was run)");
   if (!f.segments_table.empty()) throw std::invalid_argument("--segments-table is for --method angle or rigid");
@@ -109,6 +110,7 @@ int run_calibrate(const CalibrateFlags& f) {
   calib::RateTableSessionOptions o;
   o.calibration.method = calib::parse_method(f.method);
   o.calibration.suspect_p_value = f.suspect_p_value;
+  o.scale_check.allow_unusual = f.allow_unusual_scale;
   if (f.segments == "auto") o.segmentation.mode = calib::SegmentationMode::kAuto;
   o.segmentation.time_offset_s = f.time_offset_s;
   if (f.schedule_offset != "auto") {
@@ -189,6 +191,7 @@ Subcommand add_calibrate(CLI::App& root) {
   app->add_option("--truth", f->truth, "Truth JSON from 'imualign simulate': print estimate vs truth")->check(CLI::ExistingFile);
   app->add_flag("--json", f->json, "Print the calibration JSON on stdout instead of the summary");
   add_suspect_p_value_option(app, f->suspect_p_value);
+  app->add_flag("--allow-unusual-scale", f->allow_unusual_scale, "Accept a scale factor outside [0.5, 2] (a raw-count calibration) instead of refusing it as a unit slip");
   return {app, [f] { return run_calibrate(*f); }};
 }
 

@@ -26,6 +26,7 @@ struct FieldFlags {
   bool json = false;
   double suspect_p_value = kDefaultSuspectPValue;
   double accel_model_error_m_s2 = 0.0, gyro_model_error_deg = 0.0;
+  bool allow_unusual_scale = false;
 };
 
 // imu_tk's .calib text: T (3x3), K (3x3 diagonal), B (3).
@@ -58,6 +59,7 @@ int run_field(const FieldFlags& f) {
   o.suspect_p_value = f.suspect_p_value;
   o.accel.model_error_m_s2 = f.accel_model_error_m_s2;
   o.model_error_rad = units::deg_to_rad(f.gyro_model_error_deg);
+  o.scale_check.allow_unusual = f.allow_unusual_scale;
   calib::FieldCalibrationResult r = calib::field_calibrate(log, o);
   std::vector<InputDigest> inputs =
       f.log.empty() ? digest_inputs({{"imu_tk_acc", f.imu_tk_acc}, {"imu_tk_gyro", f.imu_tk_gyro}}) : digest_inputs({{"log", f.log}});
@@ -120,6 +122,7 @@ Subcommand add_field_calibrate(CLI::App& root) {
   app->add_option("--imu-tk-gyro", f->imu_tk_gyro, "imu_tk gyro matrix file (time x y z, rad/s)")->check(CLI::ExistingFile);
   app->add_option("--gravity-m-s2", f->gravity_m_s2, "Local gravity, m/s^2")->capture_default_str()->check(CLI::PositiveNumber);
   app->add_option("--init-static-s", f->init_static_s, "Length of the initial rest for the noise reference (default: median)");
+  app->add_flag("--allow-unusual-scale", f->allow_unusual_scale, "Accept a scale factor outside [0.5, 2] (a raw-count calibration) instead of refusing it as a unit slip");
   app->add_flag("--rebuild-time", f->rebuild_time, "Rebuild uniform time from the median rate (coarse time stamps), checked");
   app->add_option("--compare-imu-tk-acc", f->compare_acc, "imu_tk accelerometer .calib: print its quality on the same intervals")
       ->check(CLI::ExistingFile);

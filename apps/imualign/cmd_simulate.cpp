@@ -67,6 +67,12 @@ void apply_preset(const std::string& name, sim::GyroSimOptions& o) {
 }
 
 int run_simulate(const SimulateFlags& f) {
+  if (!(f.sample_rate_hz >= sim::kMinSampleRateHz && f.sample_rate_hz <= sim::kMaxSampleRateHz)) {
+    char msg[200];
+    std::snprintf(msg, sizeof msg, "--sample-rate-hz %g is outside [%g, %g] Hz (a MEMS gyro log is sampled at 1 Hz to 1 MHz)",
+                  f.sample_rate_hz, sim::kMinSampleRateHz, sim::kMaxSampleRateHz);
+    throw std::invalid_argument(msg);
+  }
   const sim::RateTableSchedule schedule = io::read_schedule_file(f.schedule);
   sim::GyroSimOptions o;
   apply_preset(f.imu, o);

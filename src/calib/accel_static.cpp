@@ -607,6 +607,7 @@ AccelStaticSession calibrate_accel_log(const io::ImuLog& log, const AccelStaticO
   s.statics = detect_static_intervals(log);
   check_static_intervals(log, s.statics.intervals);
   s.result = calibrate_accel_static(s.statics.intervals, o);
+  check_scale_plausible(s.result.estimate, "accelerometer calibration", o.scale_check);
   s.result.estimate.notes.insert(s.result.estimate.notes.end(), log.notes.begin(), log.notes.end());
   return s;
 }

@@ -109,6 +109,7 @@ AngleRigidSession calibrate_angle_rigid_log(const io::ImuLog& log, const std::ve
     ao.bias_rad_s = noise.bias_rad_s;
     ao.suspect_p_value = o.suspect_p_value;
     AngleMethodResult a = calibrate_angles(rot, ao);
+    check_scale_plausible(a.estimate, "angle-method calibration", o.scale_check);  // names the unit slip first
     check_angles_match(rot, rot_line, noise, table, o.max_relative_angle_error);
     if (!o.estimate_bias) {  // the static mean's own variance
       for (int i = 0; i < 3; ++i) a.estimate.covariance(9 + i, 9 + i) = noise.sigma_bias_rad_s(i) * noise.sigma_bias_rad_s(i);

@@ -2,6 +2,7 @@
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -231,6 +232,34 @@ FieldMetrics evaluate_field_calibration(const io::ImuLog& log, const std::vector
   return m;
 }
 
+// The gyro's unit against gravity (issue 12 item 5). The tilt angles between poses wrap at
+// 180 deg, so the fit can settle on a wrong M for a log in the wrong unit; but the angle the
+// gyro turns through during a move (its path, integral of |G - b| dt) is never less than
+// the tilt that gravity shows, and on the most direct of many hand moves it is about the
+// tilt. The smallest path/tilt ratio over the moves that tilt more than 20 deg is therefore
+// about the gyro's scale, from above (1.107 on the T265 session of ../shared/data, so a
+// slip is named when the ratio is 0.9 to 1.35 times its factor): outside [min_scale, max_scale] it names the unit slip.
+static void check_turn_against_tilt(const io::ImuLog& log, const std::vector<StaticInterval>& iv, const std::vector<Eigen::Vector3d>& u,
+                                    const Eigen::Vector3d& bias, const ScaleCheckOptions& o) {
+  double least = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k + 1 < iv.size(); ++k) {
+    const double tilt = angle_between(u[k + 1], u[k]);
+    if (!(tilt > 20.0 * units::kRadPerDeg)) continue;
+    double path = 0.0;
+    for (std::size_t i = iv[k].first + iv[k].count - 1; i + 1 <= iv[k + 1].first; ++i) {
+      path += (log.gyro_rad_s[i] - bias).norm() * (log.t_s[i + 1] - log.t_s[i]);
+    }
+    least = std::min(least, path / tilt);
+  }
+  if (!std::isfinite(least) || (least >= o.min_scale && least <= o.max_scale) || o.allow_unusual) return;
+  std::ostringstream msg;
+  msg.precision(4);
+  msg << "gyro field calibration: on every move that tilts more than 20 deg the gyro turns at least " << least
+      << " times the tilt that gravity shows (a gyro in its unit turns about 1 time it on a direct move, never less): "
+      << likely_unit_slip(SensorKind::kGyro, least, 0.9, 1.35) << "; fix the log's unit, or give --allow-unusual-scale for a raw-count calibration";
+  throw GeometryError(msg.str());
+}
+
 GyroFieldCalibration calibrate_gyro_between_poses(const io::ImuLog& log, const std::vector<StaticInterval>& iv,
                                                   const AccelCalibration& accel, const FieldCalibrationOptions& o) {
   GyroFieldCalibration r;
@@ -271,6 +300,7 @@ GyroFieldCalibration calibrate_gyro_between_poses(const io::ImuLog& log, const s
   }
   if (!(den > 0)) throw GeometryError("gyro field calibration: the IMU does not turn between the static poses; tilt it between poses");
   r.initial_scale = num / den;
+  check_turn_against_tilt(log, iv, u, bias, o.scale_check);
   std::vector<double> p(static_cast<std::size_t>(P), 0.0);
   p[6] = p[7] = p[8] = r.initial_scale;
   ceres::Problem problem;
@@ -427,6 +457,8 @@ FieldCalibrationResult field_calibrate(const io::ImuLog& log, const FieldCalibra
   check_static_intervals(log, out.statics.intervals, o.checks);
   out.gyro = calibrate_gyro_between_poses(log, out.statics.intervals, out.accel, o);
   if (o.joint_refinement) refine_jointly(log, out.statics.intervals, out.accel, out.gyro, o);
+  check_scale_plausible(out.accel.estimate, "field calibration", o.scale_check);
+  check_scale_plausible(out.gyro.estimate, "field calibration", o.scale_check);
   out.metrics = evaluate_field_calibration(log, out.statics.intervals, out.accel.estimate.A, out.accel.estimate.bias_si, out.gyro.estimate.A,
                                            out.gyro.estimate.bias_si, ao.gravity_m_s2);
   std::ostringstream note;

@@ -28,6 +28,7 @@ RateTableSession calibrate_rate_table_log(const io::GyroLog& log, const sim::Rat
     s.constancy = check_window_constancy(log, cleaned, s.segmentation.segments, s.noise, options.alignment);
   }
   s.result = calibrate_rate_table(s.segmentation.segments, options.calibration);
+  check_scale_plausible(s.result.estimate, "rate-table calibration", options.scale_check);
   if (s.alignment.checked) s.result.estimate.notes.push_back(s.alignment.summary);
   {
     std::ostringstream n;

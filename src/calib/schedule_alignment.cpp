@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "imualign/core/errors.hpp"
+#include "imualign/core/scale_check.hpp"
 #include "imualign/core/units.hpp"
 #include "imualign/sim/table_motion.hpp"
 
@@ -254,7 +255,10 @@ ScheduleAlignment align_schedule(const io::GyroLog& log, const sim::RateTableSch
     const double gain = at.X.topRows<3>().norm() / std::sqrt(3.0);
     if (!(gain > 0.5)) {
       why << "the log does not show the schedule's motion (the commanded rates fit the measured ones with a gain of "
-          << seconds(gain) << " at best, a gyro gives about 1)";
+          << seconds(gain) << " at best, a gyro gives about 1";
+      const std::string slip = likely_unit_slip(SensorKind::kGyro, gain);
+      if (slip.rfind("the log looks like", 0) == 0) why << "; " << slip;  // a named slip only, not a log at rest
+      why << ")";
     }
     // Gauss-Newton on tau with M and b refitted at each step, at full resolution.
     const Eigen::Vector3d& wgt = pf.weights();

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "imualign/core/errors.hpp"
+#include "imualign/core/scale_check.hpp"
 #include "imualign/core/units.hpp"
 #include "imualign/sim/table_motion.hpp"
 
@@ -200,7 +201,17 @@ SegmentationResult segment_log(const io::GyroLog& log, const sim::RateTableSched
       std::ostringstream msg;
       msg << "the schedule does not match the log: " << step_name(schedule, s.step) << " expects about "
           << dps(expected) << " over t_s = [" << s.t_begin_s << ", " << s.t_end_s << "] s, the log reads "
-          << dps(s.mean_measured_rad_s) << ". Check the schedule's order and axes, the time offset, or try --segments auto";
+          << dps(s.mean_measured_rad_s) << ". ";
+      const double ratio = expected.norm() > 0 ? s.mean_measured_rad_s.norm() / expected.norm() : 1.0;
+      const std::string slip = likely_unit_slip(SensorKind::kGyro, ratio);
+      if (ratio > 2.0 || (ratio < 0.5 && slip.rfind("the log looks like", 0) == 0)) {  // not a log at rest
+        msg.precision(4);
+        msg << "The log reads " << ratio << " times the schedule's rate: " << slip
+            << ". Otherwise c";
+      } else {
+        msg << "C";
+      }
+      msg << "heck the schedule's order and axes, the time offset, or try --segments auto";
       throw InputError(log.path, log.line[s.first], 0, msg.str());
     }
     if (std::isfinite(range)) {

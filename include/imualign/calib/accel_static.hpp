@@ -24,6 +24,7 @@
 #include "imualign/calib/rate_table.hpp"
 #include "imualign/calib/static_detection.hpp"
 #include "imualign/core/residual_check.hpp"
+#include "imualign/core/scale_check.hpp"
 
 namespace imualign::calib {
 
@@ -142,6 +143,9 @@ struct AccelStaticOptions {
   // Unmodelled error accepted by the residual check: added in quadrature to each pose's
   // noise (1 sigma of |f|). 0: the check is against the noise alone.
   double model_error_m_s2 = 0.0;
+  // Scale factors near 1, checked by calibrate_accel_log (core/scale_check.hpp): a second
+  // line of defence behind the log reader's gravity check.
+  ScaleCheckOptions scale_check;
 };
 
 // Six-position (poses labelled x_p, x_a, y_p, y_a, z_p, z_a: the Ferraris accelerometer

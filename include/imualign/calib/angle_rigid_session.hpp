@@ -15,6 +15,7 @@
 #include "imualign/calib/angle_method.hpp"
 #include "imualign/calib/rigid_alignment.hpp"
 #include "imualign/calib/static_detection.hpp"
+#include "imualign/core/scale_check.hpp"
 #include "imualign/io/imu_log.hpp"
 
 namespace imualign::calib {
@@ -36,6 +37,7 @@ struct AngleRigidOptions {
   // A rotation whose integrated angle differs from its reference by more than this
   // fraction is refused (window off the turn, wrong angle, wrong gyro unit).
   double max_relative_angle_error = 0.2;
+  ScaleCheckOptions scale_check;  // the angle method's scale factors near 1 (core/scale_check.hpp)
 };
 
 struct AngleRigidSession {

@@ -30,6 +30,7 @@
 #include "imualign/calib/accel_static.hpp"
 #include "imualign/calib/static_detection.hpp"
 #include "imualign/core/residual_check.hpp"
+#include "imualign/core/scale_check.hpp"
 #include "imualign/io/imu_log.hpp"
 
 namespace imualign::calib {
@@ -48,6 +49,8 @@ struct FieldCalibrationOptions {
   // Unmodelled error accepted by the gyro residual check: 1 sigma per component of the
   // gravity-direction residual of a move (rad), added in quadrature. 0: noise alone.
   double model_error_rad = 0.0;
+  // Scale factors of both triads near 1 (core/scale_check.hpp); accel.scale_check is not used here.
+  ScaleCheckOptions scale_check;
 };
 
 struct GyroFieldCalibration {

@@ -14,6 +14,7 @@
 #include "imualign/calib/segment_noise.hpp"
 #include "imualign/calib/segment_outliers.hpp"
 #include "imualign/calib/segmentation.hpp"
+#include "imualign/core/scale_check.hpp"
 #include "imualign/io/gyro_log.hpp"
 #include "imualign/sim/schedule.hpp"
 
@@ -30,6 +31,7 @@ struct RateTableSessionOptions {
   ScheduleAlignmentOptions alignment;
   bool check_constancy = true;  // outliers: segmentation.outliers
   bool robust_noise = true;  // median-based Allan variance for the noise fit (segment_noise.hpp)
+  ScaleCheckOptions scale_check;  // the result's scale factors near 1 (core/scale_check.hpp)
 };
 
 struct RateTableSession {

@@ -15,10 +15,15 @@
 
 namespace imualign::sim {
 
+// Accepted sample rates (Hz): a MEMS gyro log is sampled at 1 Hz to 1 MHz; anything
+// outside is a slip (mHz for Hz, a 1e308) and is refused by simulate_rate_table.
+inline constexpr double kMinSampleRateHz = 1.0;
+inline constexpr double kMaxSampleRateHz = 1e6;
+
 struct GyroSimOptions {
   TriadModel truth;                     // actual M and bias
   GyroNoiseModel noise;                 // noise, LSB and range
-  double sample_rate_hz = 2000.0;
+  double sample_rate_hz = 2000.0;       // in [kMinSampleRateHz, kMaxSampleRateHz]
   std::uint64_t seed = 1;
   Eigen::Matrix3d R_actual_commanded = Eigen::Matrix3d::Identity();  // table-axis misalignment
   // Platform vibration: a sinusoidal angular rate per global axis, amplitude (rad/s) at
