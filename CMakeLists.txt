@@ -115,8 +115,13 @@ install(FILES ${PROJECT_BINARY_DIR}/imualign.pc DESTINATION ${CMAKE_INSTALL_LIBD
 
 # The installed tree works for another project: install into the build folder, then
 # configure, build and run tests/install_consumer against it (find_package(imualign)).
+# Not in the sanitizer build: its installed library is instrumented, and a consumer built
+# the way a user builds (no -fsanitize) cannot link it; the plain build (scripts/test.sh,
+# run first in CI) tests the installation.
 if(IMUALIGN_BUILD_TESTS AND NOT IMUALIGN_FUZZ)
   imualign_add_module_graph_test("${IMUALIGN_MODULES}")
+endif()
+if(IMUALIGN_BUILD_TESTS AND NOT IMUALIGN_FUZZ AND NOT IMUALIGN_SANITIZE)
   add_test(NAME install.consumer
     COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}/tests/install_consumer
             -DPREFIX=${PROJECT_BINARY_DIR}/install-test -DVERSION=${PROJECT_VERSION} -DGENERATOR=${CMAKE_GENERATOR}
