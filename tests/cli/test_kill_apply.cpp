@@ -14,6 +14,7 @@
 #include <string>
 #include <thread>
 
+#include "apply_fixture.hpp"
 #include "temp_dir.hpp"
 
 namespace {
@@ -42,21 +43,14 @@ int wait_exit(pid_t pid) {
 TEST(KillApply, NeverLeavesAPartialOutput) {
   imualign::test::TempDir dir;
   // A log of 400k rows (about 22 MB) and a calibration file.
-  std::string log = "t_s,gyro_x_dps,gyro_y_dps,gyro_z_dps\n";
-  for (int k = 0; k < 400000; ++k) {
-    char row[96];
-    std::snprintf(row, sizeof row, "%.6f,%.9f,%.9f,%.9f\n", k * 0.0005, 100.0 + k * 1e-6, -0.5, 0.25);
-    log += row;
-  }
-  const std::string in = dir.write("in.csv", log);
-  const std::string cal = dir.write("cal.json",
-                                    "{\"format\": \"imualign-calibration\", \"version\": 1, "
-                                    "\"M\": [[1.01, 0.01, 0], [0, 0.99, 0.02], [0, 0, 1]], \"bias_dps\": [0.1, 0.2, 0.3]}");
+  const imualign::test::ApplyFixture fx = imualign::test::write_apply_fixture(dir, 400000);
+  const std::string& in = fx.in;
+  const std::string& cal = fx.cal;
   // The complete output, for comparison.
   const std::string full_path = dir.file("full.csv");
   ASSERT_EQ(wait_exit(spawn_apply(cal, in, full_path)), 0);
   const std::string full = imualign::test::read_text(full_path);
-  ASSERT_GT(full.size(), log.size() / 2);
+  ASSERT_GT(full.size(), std::filesystem::file_size(in) / 2);  // the log's size
   // Time one complete run to spread the kills over it.
   const auto t0 = std::chrono::steady_clock::now();
   ASSERT_EQ(wait_exit(spawn_apply(cal, in, dir.file("timing.csv"))), 0);

@@ -13,6 +13,7 @@
 #include <string>
 #include <thread>
 
+#include "apply_fixture.hpp"
 #include "temp_dir.hpp"
 
 namespace {
@@ -44,16 +45,9 @@ std::size_t temporaries(const std::string& dir) {
 
 TEST(SignalApply, RemovesTheTemporaryFile) {
   imualign::test::TempDir dir;
-  std::string log = "t_s,gyro_x_dps,gyro_y_dps,gyro_z_dps\n";
-  for (int k = 0; k < 1500000; ++k) {
-    char row[96];
-    std::snprintf(row, sizeof row, "%.6f,%.9f,%.9f,%.9f\n", k * 0.0005, 100.0 + k * 1e-6, -0.5, 0.25);
-    log += row;
-  }
-  const std::string in = dir.write("in.csv", log);
-  const std::string cal = dir.write("cal.json",
-                                    "{\"format\": \"imualign-calibration\", \"version\": 1, "
-                                    "\"M\": [[1.01, 0.01, 0], [0, 0.99, 0.02], [0, 0, 1]], \"bias_dps\": [0.1, 0.2, 0.3]}");
+  const imualign::test::ApplyFixture fx = imualign::test::write_apply_fixture(dir, 1500000);
+  const std::string& in = fx.in;
+  const std::string& cal = fx.cal;
   const std::string folder = std::filesystem::path(in).parent_path().string();
   int caught_midway = 0;
   for (int sig : {SIGTERM, SIGINT, SIGHUP, SIGTERM, SIGINT, SIGHUP}) {
