@@ -181,34 +181,6 @@ bool looks_like_output(const std::string& name) {
 
 }  // namespace
 
-void check_finite_flags(CLI::App& app) {
-  const Files& files = files_of(app.get_name());
-  const auto listed = [&](const std::string& name) {
-    return std::find(files.inputs.begin(), files.inputs.end(), name) != files.inputs.end() ||
-           std::find(files.outputs.begin(), files.outputs.end(), name) != files.outputs.end();
-  };
-  const bool inf_means_no_limit = app.get_name() == "allowable";
-  for (CLI::Option* opt : app.get_options()) {
-    const std::string name = opt->get_name();
-    if (opt->count() == 0 || listed(name) || checks_existing_file(opt)) continue;
-    if (opt->get_type_name().rfind("FLOAT", 0) != 0) continue;  // text and lists: parse_numbers checks those
-    const bool allow_inf = inf_means_no_limit && name.rfind("--error-limit-", 0) == 0;
-    for (const std::string& value : opt->results()) {
-      std::stringstream ss(value);
-      std::string item;
-      while (std::getline(ss, item, ',')) {
-        char* end = nullptr;
-        errno = 0;
-        const double v = std::strtod(item.c_str(), &end);
-        if (item.empty() || end != item.c_str() + item.size()) continue;  // not a number: the command checks it
-        if (std::isnan(v) || (!std::isfinite(v) && !allow_inf)) {
-          throw std::invalid_argument(name + ": expected a finite number, found '" + value + "'");
-        }
-      }
-    }
-  }
-}
-
 void verify_files_table(CLI::App& app) {
   for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) {
     const Files& files = files_of(sub->get_name());

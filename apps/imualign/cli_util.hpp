@@ -61,10 +61,6 @@ void verify_files_table(CLI::App& app);
 // another of its outputs, by device and inode through links; reads nothing. main() calls
 // it once, after parsing and before the command runs.
 void check_files(CLI::App& app);
-// Refuses (std::invalid_argument naming the flag) a FLOAT flag given as nan, inf or a
-// number beyond the double range (1e999) before the command runs; comma lists are checked
-// by parse_numbers. Only allowable's --error-limit-* take inf ("no limit").
-void check_finite_flags(CLI::App& app);
 
 // A progress bar on stderr, drawn only when stderr is a terminal and not quiet.
 class Progress {

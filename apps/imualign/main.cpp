@@ -95,7 +95,6 @@ int main(int argc, char** argv) {
     const std::string name = cmd.app->get_name();
     try {
       imualign::cli::check_files(*cmd.app);
-      imualign::cli::check_finite_flags(*cmd.app);
       return finish_stdout(name, cmd.run());
     } catch (const imualign::InputError& e) {
       std::fprintf(stderr, "imualign %s: error: %s\n", name.c_str(), e.what());
