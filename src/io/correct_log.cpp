@@ -302,6 +302,11 @@ CorrectLogStats correct_imu_log(const std::string& input_path, const std::string
     double first_t = NAN;
     std::size_t first_line = 0;
     std::exception_ptr error;
+    // The screening the loading readers do (io/gyro_log.hpp): the first time stamps and
+    // their lines, and the raw-count screens of the corrected sensors.
+    std::vector<double> screen_t;
+    std::vector<std::size_t> screen_line;
+    RawCountScreen gyro_counts, accel_counts;
   };
   const auto overflow = [&](RowParser& rp, std::size_t line, const char* p, const std::array<std::size_t, 6>& cols, int n) {
     std::size_t worst = cols[0];
@@ -325,6 +330,10 @@ CorrectLogStats correct_imu_log(const std::string& input_path, const std::string
     r.used = 0;
     r.rows = 0;
     r.first_line = line + 1;
+    r.screen_t.clear();
+    r.screen_line.clear();
+    r.gyro_counts = {};
+    r.accel_counts = {};
     while (p < stop) {
       const char* nl = static_cast<const char*>(std::memchr(p, '\n', static_cast<std::size_t>(stop - p)));
       const char* le = nl ? nl : stop;
@@ -337,16 +346,24 @@ CorrectLogStats correct_imu_log(const std::string& input_path, const std::string
       const double t = rp.number(tcol, line, p);
       rp.check_time(t, line, static_cast<std::size_t>(rp.begin[tcol] - p) + 1);
       if (r.rows == 0) r.first_t = t;
+      if (r.screen_t.size() <= kScreeningSteps) {
+        r.screen_t.push_back(t);
+        r.screen_line.push_back(line);
+      }
       Eigen::Matrix<double, 6, 1> outv = Eigen::Matrix<double, 6, 1>::Zero();
       Eigen::Vector3d f = Eigen::Vector3d::Zero();
       if (do_accel) {
         const Eigen::Vector3d a(rp.number(ax, line, p), rp.number(ay, line, p), rp.number(az, line, p));
+        if (r.accel_counts.all_whole) r.accel_counts.add((a * acc.to_m_s2) * (1.0 / acc.to_m_s2));  // as the reader
+        else ++r.accel_counts.rows;
         f = column_order_product(correction.accel->A, a - ba_file);  // f = A_a (a - b_a), core/imu_correction.hpp
         if (!f.allFinite()) overflow(rp, line, p, {ax, ay, az, 0, 0, 0}, 3);
         outv.tail<3>() = f;
       }
       if (do_gyro) {
         const Eigen::Vector3d g(rp.number(gx, line, p), rp.number(gy, line, p), rp.number(gz, line, p));
+        if (r.gyro_counts.all_whole) r.gyro_counts.add((g * layout.to_rad_s()) * (1.0 / layout.to_rad_s()));
+        else ++r.gyro_counts.rows;
         const Eigen::Vector3d w =
             do_accel ? column_order_product(correction.gyro->A, (g - b_file) - column_order_product(K_file, f))  // w_c = A_g ((w - b_g) - K_ga f)
                      : column_order_product(correction.gyro->A, g - b_file);  // (E15); the firmware's arithmetic
@@ -379,6 +396,7 @@ CorrectLogStats correct_imu_log(const std::string& input_path, const std::string
   // threads, then checked at the seam (time must still increase) and written in order.
   Range halves[2];
   std::unique_ptr<RowParser> second;
+  Range screen;  // the screening data of the whole log so far
   auto on_rows = [&](RowParser& rp, const char* p, const char* stop, std::size_t& line, CorrectLogStats& stats) {
     if (!second) second = std::make_unique<RowParser>(layout, input_path);
     const char* mid = p + (stop - p) / 2;
@@ -413,10 +431,27 @@ CorrectLogStats correct_imu_log(const std::string& input_path, const std::string
       out.write(h.buf.data(), h.used);
       bytes_out += h.used;
       stats.rows += h.rows;
+      // The halves are in row order: a half's first stamps follow all of the one before
+      // whenever the screen is not yet full.
+      for (std::size_t i = 0; i < h.screen_t.size() && screen.screen_t.size() <= kScreeningSteps; ++i) {
+        screen.screen_t.push_back(h.screen_t[i]);
+        screen.screen_line.push_back(h.screen_line[i]);
+      }
+      screen.gyro_counts.merge(h.gyro_counts);
+      screen.accel_counts.merge(h.accel_counts);
     }
   };
   CorrectLogStats stats = stream_log(input_path, on_rows, preamble, header_line, layout, options.progress, on_header);
   if (stats.rows == 0) throw InputError(input_path, 0, 0, "the log has a header but no data rows");
+  // The checks of the loading readers, in their order, before anything is committed.
+  if (screen.screen_t.size() >= 2) {
+    const double step = screening_step_s(screen.screen_t);
+    check_sample_rate_metadata(layout.comments, input_path, step, screen.screen_line[1]);
+    check_sample_interval_plausible(input_path, step, screen.screen_line[1]);
+  }
+  const std::size_t first_row_line = screen.screen_line.empty() ? 0 : screen.screen_line.front();
+  if (do_gyro) screen.gyro_counts.check(input_path, first_row_line, "gyro", layout.columns[layout.gyro_columns[0]]);
+  if (do_accel) screen.accel_counts.check(input_path, first_row_line, "accelerometer", layout.columns[acc.columns[0]]);
   out.commit();
   stats.bytes_out = bytes_out;
   return stats;

@@ -111,25 +111,53 @@ void check_sample_interval_plausible(const std::string& file, double sample_inte
   throw InputError(file, line, 1, msg.str());
 }
 
+void RawCountScreen::add(const Eigen::Vector3d& v) {
+  ++rows;
+  if (!all_whole) return;
+  for (int k = 0; k < 3; ++k) {
+    const double x = v(k);
+    if (std::fabs(x - std::round(x)) > 1e-6 * std::max(1.0, std::fabs(x))) {
+      all_whole = false;
+      return;
+    }
+    largest = std::max(largest, std::fabs(x));
+  }
+}
+
+void RawCountScreen::merge(const RawCountScreen& later) {
+  rows += later.rows;
+  all_whole = all_whole && later.all_whole;
+  largest = std::max(largest, later.largest);
+}
+
+void RawCountScreen::check(const std::string& file, std::size_t first_line, const std::string& what,
+                           const std::string& column) const {
+  if (rows < 50 || !all_whole || largest < 2.0) return;
+  std::ostringstream msg;
+  msg << "column '" << column << "': every " << what << " value of the " << rows << " rows is a whole number (largest "
+      << largest
+      << "): these look like raw sensor counts, not the unit the column names; convert them with the sensor's scale "
+         "factor first";
+  throw InputError(file, first_line, 0, msg.str());
+}
+
 void check_not_raw_counts(const std::string& file, const std::vector<Eigen::Vector3d>& values_si,
                           const std::vector<std::size_t>& line, double si_to_file, const std::string& what,
                           const std::string& column) {
-  if (values_si.size() < 50) return;
-  double largest = 0.0;
+  RawCountScreen screen;
   for (const Eigen::Vector3d& v : values_si) {
-    for (int k = 0; k < 3; ++k) {
-      const double x = v(k) * si_to_file;
-      if (std::fabs(x - std::round(x)) > 1e-6 * std::max(1.0, std::fabs(x))) return;
-      largest = std::max(largest, std::fabs(x));
-    }
+    screen.add(v * si_to_file);
+    if (!screen.all_whole) return;
   }
-  if (largest < 2.0) return;
-  std::ostringstream msg;
-  msg << "column '" << column << "': every " << what << " value of the " << values_si.size()
-      << " rows is a whole number (largest " << largest
-      << "): these look like raw sensor counts, not the unit the column names; convert them with the sensor's scale "
-         "factor first";
-  throw InputError(file, line.front(), 0, msg.str());
+  screen.check(file, line.empty() ? 0 : line.front(), what, column);
+}
+
+double screening_step_s(const std::vector<double>& t_s) {
+  const std::size_t n = std::min(t_s.size() - 1, kScreeningSteps);
+  std::vector<double> dt(n);
+  for (std::size_t i = 0; i < n; ++i) dt[i] = t_s[i + 1] - t_s[i];
+  std::nth_element(dt.begin(), dt.begin() + static_cast<std::ptrdiff_t>(n / 2), dt.end());
+  return dt[n / 2];
 }
 
 double median_step_checked(const std::string& path, const std::vector<double>& t_s, const std::vector<std::size_t>& line,
@@ -311,8 +339,9 @@ GyroLog read_gyro_log(const std::string& path, const GyroLogReadOptions& options
                      "the log has " + std::to_string(log.t_s.size()) + " data rows; at least 2 are needed");
   }
   log.sample_interval_s = median_step_checked(path, log.t_s, log.line, options.max_gap_factor);
-  check_sample_rate_metadata(layout.comments, path, log.sample_interval_s, log.line[1]);
-  check_sample_interval_plausible(path, log.sample_interval_s, log.line[1]);
+  const double screening_step = screening_step_s(log.t_s);
+  check_sample_rate_metadata(layout.comments, path, screening_step, log.line[1]);
+  check_sample_interval_plausible(path, screening_step, log.line[1]);
   check_not_raw_counts(path, log.rate_sensor_rad_s, log.line, 1.0 / scale, "gyro", layout.columns[layout.gyro_columns[0]]);
   return log;
 }

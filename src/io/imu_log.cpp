@@ -213,8 +213,9 @@ ImuLog read_imu_csv(const std::string& path, const ImuLogReadOptions& options) {
     log.line.push_back(ln);
   }
   finish_imu_time(log, options);
-  check_sample_interval_plausible(path, log.sample_interval_s, log.line[1]);
-  check_sample_rate_metadata(layout.comments, path, log.sample_interval_s, log.line[1]);
+  const double screening_step = screening_step_s(log.t_s);
+  check_sample_interval_plausible(path, screening_step, log.line[1]);
+  check_sample_rate_metadata(layout.comments, path, screening_step, log.line[1]);
   check_not_raw_counts(path, log.gyro_rad_s, log.line, 1.0 / gyro_scale, "gyro", layout.columns[layout.gyro_columns[0]]);
   check_not_raw_counts(path, log.accel_m_s2, log.line, 1.0 / accel_scale, "accelerometer", layout.columns[accel_col[0]]);
   check_accel_against_gravity(log, options, "accel_*" + accel_suffix, 1.0 / accel_scale);
@@ -287,7 +288,7 @@ ImuLog read_imu_tk_pair(const std::string& accel_path, const std::string& gyro_p
   log.gyro_rad_s = std::move(gyr.v);
   log.line = std::move(acc.line);
   finish_imu_time(log, options);
-  check_sample_interval_plausible(accel_path, log.sample_interval_s, log.line[1]);
+  check_sample_interval_plausible(accel_path, screening_step_s(log.t_s), log.line[1]);
   check_not_raw_counts(accel_path, log.accel_m_s2, log.line, 1.0, "accelerometer", "x");
   check_not_raw_counts(gyro_path, log.gyro_rad_s, log.line, 1.0, "gyro", "x");
   check_accel_against_gravity(log, options, "x y z of " + accel_path + " (m/s^2)", 1.0);

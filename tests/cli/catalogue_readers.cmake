@@ -105,3 +105,9 @@ imualign_cli_test(NAME catalogue.readers_gravity_allowed EXIT 1
 bad_input(readers_log_wrong_format 1 calibrate --log readers_log_wrong_format.csv ": header comment: this is an 'imualign-segments' file; expected imualign-log or imualign-imu")
 bad_input(readers_log_future_version 1 apply --in readers_log_future_version.csv ": header comment: 'imualign-log v2': this build reads versions 1 to 1 of imualign-log")
 bad_input(readers_seg_future_version 1 calibrate --segments-table readers_seg_future_version.csv ": header comment: 'imualign-segments v2': this build reads versions 1 to 1 of imualign-segments" --method angle)
+
+# --- apply streams the log but accepts exactly what the loading readers accept (the fuzz
+# invariant of fuzz_gyro_log): the same sample-rate and raw-count checks, same messages.
+bad_input(apply_log_ms 1 apply --in readers_log_ms.csv ":3:1: column 't_s': the median time step is 10 s (0.1 Hz), slower than any inertial log (at most 1 s); are the time stamps in milliseconds? t_s is in seconds")
+bad_input(apply_log_rate_vs_header 1 apply --in readers_log_rate_vs_header.csv ":4:1: column 't_s': the time stamps give 10 Hz (median step 0.1 s) but the header states sample_rate_hz=100 (more than 2 % apart). Fix the header or the time column")
+bad_input(apply_log_gyro_counts 1 apply --in readers_log_counts.csv ":2: column 'gyro_x_dps': every gyro value of the 60 rows is a whole number (largest 4): these look like raw sensor counts, not the unit the column names")

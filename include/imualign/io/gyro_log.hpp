@@ -58,6 +58,26 @@ void check_not_raw_counts(const std::string& file, const std::vector<Eigen::Vect
                           const std::vector<std::size_t>& line, double si_to_file, const std::string& what,
                           const std::string& column);
 
+// The sample-rate checks above (stated against measured, plausible interval) take the
+// median of the first kScreeningSteps time steps (screening_step_s), in the loading readers
+// and in the streaming apply alike, so that both accept the same logs in bounded memory.
+inline constexpr std::size_t kScreeningSteps = 4096;
+// Median of the first min(t_s.size() - 1, kScreeningSteps) steps of t_s (2 samples at least).
+double screening_step_s(const std::vector<double>& t_s);
+
+// The raw-count check of check_not_raw_counts, one row at a time (apply streams the log):
+// add() every row's three values in the file's unit (as SI * si_to_file), merge() the
+// screens of consecutive parts, then check() at the end.
+struct RawCountScreen {
+  std::size_t rows = 0;
+  bool all_whole = true;
+  double largest = 0.0;
+  void add(const Eigen::Vector3d& values_in_file_unit);
+  void merge(const RawCountScreen& later);
+  // Throws the check_not_raw_counts message (at `first_line`) for raw counts.
+  void check(const std::string& file, std::size_t first_line, const std::string& what, const std::string& column) const;
+};
+
 // Median time step of a log (at least 2 samples); throws InputError at the first step
 // longer than max_gap_factor medians (0: no check). Shared by the IMU log reader.
 double median_step_checked(const std::string& path, const std::vector<double>& t_s, const std::vector<std::size_t>& line,
