@@ -4,9 +4,11 @@
 #include "bindings.hpp"
 #include "imualign/calib/accel_static.hpp"
 #include "imualign/calib/angle_method.hpp"
+#include "imualign/calib/calibration_extras.hpp"
 #include "imualign/calib/field_calibration.hpp"
 #include "imualign/calib/rigid_alignment.hpp"
 #include "imualign/calib/static_detection.hpp"
+#include "imualign/io/atomic_file.hpp"
 #include "imualign/io/imu_log.hpp"
 
 namespace imualign::python {
@@ -125,7 +127,14 @@ void bind_field(py::module_& m) {
       .def_readonly("accel", &FieldCalibrationResult::accel)
       .def_readonly("gyro", &FieldCalibrationResult::gyro)
       .def_readonly("metrics", &FieldCalibrationResult::metrics)
-      .def_readonly("notes", &FieldCalibrationResult::notes);
+      .def_readonly("notes", &FieldCalibrationResult::notes)
+      .def(
+          "write_calibration",
+          [](const FieldCalibrationResult& r, const std::string& path, double gravity_m_s2) {
+            io::write_file_atomic(path, io::dump(calib::field_calibration_json(r, gravity_m_s2)));
+          },
+          py::arg("path"), py::arg("gravity_m_s2") = units::kStandardGravity_m_s2,
+          "Writes the version-3 file `imualign field-calibrate --out` writes (both sensors, poses, metrics)");
   m.def(
       "field_calibrate",
       [](const io::ImuLog& log, const FieldCalibrationOptions& o) {

@@ -1,7 +1,9 @@
 // sim and rate-table calibration: schedules, the simulator, segmentation, the three
 // rate-table methods and the whole session (what `imualign calibrate` runs).
 #include "bindings.hpp"
+#include "imualign/calib/calibration_extras.hpp"
 #include "imualign/calib/rate_table.hpp"
+#include "imualign/io/atomic_file.hpp"
 #include "imualign/calib/rate_table_session.hpp"
 #include "imualign/io/schedule_file.hpp"
 #include "imualign/sim/gyro_simulator.hpp"
@@ -143,7 +145,13 @@ void bind_sim_calib(py::module_& m) {
       .def_readonly("notes", &calib::SegmentationResult::notes);
   py::class_<calib::RateTableSession>(m, "RateTableSession")
       .def_readonly("segmentation", &calib::RateTableSession::segmentation)
-      .def_readonly("result", &calib::RateTableSession::result);
+      .def_readonly("result", &calib::RateTableSession::result)
+      .def(
+          "write_calibration",
+          [](const calib::RateTableSession& s, const std::string& path) {
+            io::write_file_atomic(path, io::dump(calib::rate_table_calibration_json(s)));
+          },
+          py::arg("path"), "Writes the version-3 file `imualign calibrate --out` writes (estimate, segments, noise)");
   m.def("calibrate_rate_table", &calib::calibrate_rate_table, py::arg("segments"),
         py::arg("options") = calib::RateTableOptions{}, "Rate-table calibration from segments (ValueError on bad geometry)");
   m.def(

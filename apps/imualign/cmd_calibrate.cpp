@@ -122,9 +122,7 @@ int run_calibrate(const CalibrateFlags& f) {
   if (!std::isnan(f.range_dps)) o.segmentation.range_rad_s = units::dps_to_rad_s(f.range_dps);
   calib::RateTableSession session = calib::calibrate_rate_table_log(log, schedule, o);
   session.result.estimate.provenance.inputs = digest_inputs({{"log", f.log}, {"schedule", f.schedule}});
-  ImuCalibration imu;
-  imu.gyro = session.result.estimate;
-  const io::Json j = io::imu_calibration_to_json(imu, rate_table_extras(session));
+  const io::Json j = calib::rate_table_calibration_json(session);
   write_calibration(f.out, j);
   if (f.json) {
     print_json(j);

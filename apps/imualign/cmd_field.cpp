@@ -52,13 +52,9 @@ int run_field(const FieldFlags& f) {
   std::vector<InputDigest> inputs =
       f.log.empty() ? digest_inputs({{"imu_tk_acc", f.imu_tk_acc}, {"imu_tk_gyro", f.imu_tk_gyro}}) : digest_inputs({{"log", f.log}});
   r.accel.estimate.provenance.inputs = r.gyro.estimate.provenance.inputs = inputs;
-  ImuCalibration imu;
-  imu.frame = "accelerometer_triad";  // the accelerometer's upper-triangular T fixes the body frame
-  imu.accel = r.accel.estimate;
-  imu.gyro = r.gyro.estimate;
-  const io::Json j = io::imu_calibration_to_json(imu, field_extras(r, f.gravity_m_s2));
+  const io::Json j = calib::field_calibration_json(r, f.gravity_m_s2);
   write_calibration(f.out, j);
-  const bool suspect = imu.suspect();
+  const bool suspect = r.accel.estimate.check.suspect || r.gyro.estimate.check.suspect;
   if (f.json) {
     print_json(j);
     return suspect_exit_code("field-calibrate", suspect);

@@ -25,6 +25,23 @@ def test_calibrate_matches_cli(session_files, method):
     assert len(s.result.residuals) == 6
 
 
+def test_python_session_writes_the_cli_file(session_files, tmp_path):
+    """The file a Python session writes is the one `imualign calibrate --out` writes (same
+    estimate, segments and noise keys; provenance inputs aside), and `apply` takes it."""
+    log = ia.read_gyro_log(str(session_files / "s.csv"))
+    s = ia.calibrate(log, ia.read_schedule_file(SIX))
+    s.write_calibration(str(tmp_path / "py.json"))
+    run_cli("calibrate", "--log", session_files / "s.csv", "--schedule", SIX, "--out", tmp_path / "cli.json")
+    py, cli = (json.loads((tmp_path / n).read_text()) for n in ("py.json", "cli.json"))
+    for k in ("M", "bias_dps", "sigma", "covariance_M_bias_rad_s", "segments", "noise", "chi2", "residual_check"):
+        assert py["gyro"][k] == cli["gyro"][k], k
+    assert py["frame"] == cli["frame"] == "global"
+    back = ia.read_imu_calibration(str(tmp_path / "py.json"))
+    np.testing.assert_array_equal(back.gyro.M, s.result.estimate.M)
+    run_cli("apply", "--calibration", tmp_path / "py.json", "--in", session_files / "s.csv", "--out", tmp_path / "c.csv")
+    assert (tmp_path / "c.csv").stat().st_size > 0
+
+
 def test_simulate_then_calibrate_recovers_truth():
     sch = ia.RateTableSchedule()
     for name in ["+x", "-x", "+y", "-y", "+z", "-z"]:

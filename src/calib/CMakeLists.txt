@@ -12,4 +12,5 @@ target_sources(imualign_calib PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/angle_rigid_session.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/field_calibration.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/ceres_solve.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/calibration_extras.cpp
 )

@@ -301,6 +301,7 @@ CorrectLogStats correct_imu_log(const std::string& input_path, const std::string
     std::uint64_t rows = 0;
     double first_t = NAN;
     std::size_t first_line = 0;
+    std::size_t end_line = 0;  // line number of the range's last line
     std::exception_ptr error;
     // The screening the loading readers do (io/gyro_log.hpp): the first time stamps and
     // their lines, and the raw-count screens of the corrected sensors.
@@ -391,6 +392,7 @@ CorrectLogStats correct_imu_log(const std::string& input_path, const std::string
       ++r.rows;
       p = nl ? nl + 1 : stop;
     }
+    r.end_line = line;
   };
   // Each block is cut at a line boundary near its middle; the halves are corrected on two
   // threads, then checked at the seam (time must still increase) and written in order.
@@ -402,10 +404,13 @@ CorrectLogStats correct_imu_log(const std::string& input_path, const std::string
     const char* mid = p + (stop - p) / 2;
     const char* nl = static_cast<const char*>(std::memchr(mid, '\n', static_cast<std::size_t>(stop - mid)));
     const char* cut = nl ? nl + 1 : stop;
-    const std::size_t line_b = line + static_cast<std::size_t>(std::count(p, cut, '\n'));
     second->last_t = -INFINITY;
+    // The worker counts the first half's lines (for its own line numbers) while the main
+    // thread corrects that half; nothing is counted twice.
+    std::size_t line_b = 0;
     std::thread worker([&] {
       try {
+        line_b = line + static_cast<std::size_t>(std::count(p, cut, '\n'));
         process(*second, cut, stop, line_b, halves[1]);
       } catch (...) {
         halves[1].error = std::current_exception();
@@ -426,7 +431,7 @@ CorrectLogStats correct_imu_log(const std::string& input_path, const std::string
       }
       if (halves[1].error) std::rethrow_exception(std::exchange(halves[1].error, nullptr));
     }
-    line = line_b + static_cast<std::size_t>(std::count(cut, stop, '\n')) + ((stop > cut && stop[-1] != '\n') ? 1 : 0);
+    line = halves[1].end_line;
     for (const Range& h : halves) {
       out.write(h.buf.data(), h.used);
       bytes_out += h.used;
