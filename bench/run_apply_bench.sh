@@ -3,17 +3,23 @@
 # temporary folder, runs the parse-only baseline and the library's correct_log, then the
 # whole `imualign apply` command with its peak memory (from the kernel's rusage of the
 # child). Usage: bash bench/run_apply_bench.sh [ROWS]   (build first: bash scripts/build.sh)
+# BENCH_DIR (default /tmp) is where the logs go: the output is fsync'ed before it replaces
+# its target, so on a disk the figure is bounded by the disk's write speed (printed first);
+# BENCH_DIR=/dev/shm measures the tool itself.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 bin=$root/build/bin
 rows=${1:-10000000}
-work=$(mktemp -d)
+work=$(mktemp -d "${BENCH_DIR:-/tmp}/imualign_apply_bench.XXXXXX")
 trap 'rm -rf "$work"' EXIT
-echo "machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //')"
+echo "machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'), load $(cut -d' ' -f1-3 /proc/loadavg)"
+echo "work folder: $work ($(df --output=fstype "$work" | tail -1)); its fsync'ed write speed:"
+dd if=/dev/zero of="$work/dd" bs=1M count=500 conv=fsync 2>&1 | tail -1
+rm -f "$work/dd"
 "$bin/bench_apply" generate "$work/log.csv" "$rows"
 "$bin/bench_apply" parse "$work/log.csv"
 "$bin/bench_apply" parse "$work/log.csv"
-"$bin/bench_apply" apply "$work/log.csv" "$work/out_lib.csv"
+sync; "$bin/bench_apply" apply "$work/log.csv" "$work/out_lib.csv"
 # A calibration file for the CLI, from a quick simulated session.
 "$bin/imualign" simulate --schedule "$root/examples/schedules/six_position_100dps.json" --sample-rate-hz 200 \
   --out "$work/s.csv" --truth "$work/t.json" --quiet 2>/dev/null
@@ -38,7 +44,7 @@ PY
 
 # Issue 11: both sensors, 6 channels (accelerometer, gyro with g-sensitivity).
 "$bin/bench_apply" generate-imu "$work/imu.csv" "$rows"
-"$bin/bench_apply" apply-imu "$work/imu.csv" "$work/imu_lib.csv"
+sync; "$bin/bench_apply" apply-imu "$work/imu.csv" "$work/imu_lib.csv"
 rm -f "$work/log.csv" "$work/out_lib.csv" "$work/out_cli.csv" "$work/imu_lib.csv"
 python3 - "$bin/imualign" "$work" "$root/tests/cli/catalogue/spine_cal_imu.json" <<'PY'
 import os, resource, subprocess, sys, time
