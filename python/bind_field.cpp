@@ -108,13 +108,32 @@ void bind_field(py::module_& m) {
       .def_readwrite("joint_refinement", &FieldCalibrationOptions::joint_refinement)
       .def_readwrite("max_condition", &FieldCalibrationOptions::max_condition)
       .def_readwrite("suspect_p_value", &FieldCalibrationOptions::suspect_p_value)
-      .def_readwrite("model_error_rad", &FieldCalibrationOptions::model_error_rad, "gyro: unmodelled error accepted by the residual check");
+      .def_readwrite("model_error_rad", &FieldCalibrationOptions::model_error_rad, "gyro: unmodelled error accepted by the residual check")
+      .def_readwrite("pose_p_value", &FieldCalibrationOptions::pose_p_value, "threshold search: per-pose residual bound (Bonferroni over the poses)")
+      .def_readwrite("bias_drift_p_value", &FieldCalibrationOptions::bias_drift_p_value, "gyro bias drift modelled below this p-value")
+      .def_readwrite("bias_model_error_rad_s", &FieldCalibrationOptions::bias_model_error_rad_s, "gyro bias drift accepted by the bias check (1 sigma per axis)");
+  py::class_<DroppedPose>(m, "DroppedPose")
+      .def_readonly("t_begin_s", &DroppedPose::t_begin_s)
+      .def_readonly("t_end_s", &DroppedPose::t_end_s)
+      .def_readonly("reason", &DroppedPose::reason);
+  py::class_<PoseAccounting>(m, "PoseAccounting", "found = kept + too_short + not_static + inconsistent")
+      .def_readonly("found", &PoseAccounting::found)
+      .def_readonly("kept", &PoseAccounting::kept)
+      .def_readonly("too_short", &PoseAccounting::too_short)
+      .def_readonly("not_static", &PoseAccounting::not_static)
+      .def_readonly("inconsistent", &PoseAccounting::inconsistent)
+      .def_readonly("dropped", &PoseAccounting::dropped)
+      .def("summary", &PoseAccounting::summary);
   py::class_<GyroFieldCalibration>(m, "GyroFieldCalibration", "estimate: G = M omega + b (rad/s), omega in the accelerometer frame")
       .def_readonly("estimate", &GyroFieldCalibration::estimate)
       .def_readonly("T", &GyroFieldCalibration::T)
       .def_readonly("K", &GyroFieldCalibration::K)
       .def_readonly("residual_rms", &GyroFieldCalibration::residual_rms)
-      .def_readonly("moves", &GyroFieldCalibration::moves);
+      .def_readonly("moves", &GyroFieldCalibration::moves)
+      .def_readonly("drift_var_rad2_s2", &GyroFieldCalibration::drift_var_rad2_s2)
+      .def_readonly("bias_spread_rad_s", &GyroFieldCalibration::bias_spread_rad_s)
+      .def_readonly("drift_modelled", &GyroFieldCalibration::drift_modelled)
+      .def_readonly("bias_check", &GyroFieldCalibration::bias_check);
   py::class_<FieldMetrics>(m, "FieldMetrics")
       .def_readonly("rms_norm_error_m_s2", &FieldMetrics::rms_norm_error_m_s2)
       .def_readonly("direction_error_rad", &FieldMetrics::direction_error_rad)
@@ -125,6 +144,7 @@ void bind_field(py::module_& m) {
       .def_readonly("accel", &FieldCalibrationResult::accel)
       .def_readonly("gyro", &FieldCalibrationResult::gyro)
       .def_readonly("metrics", &FieldCalibrationResult::metrics)
+      .def_readonly("poses", &FieldCalibrationResult::poses)
       .def_readonly("notes", &FieldCalibrationResult::notes);
   m.def(
       "field_calibrate",

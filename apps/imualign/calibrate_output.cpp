@@ -1,5 +1,7 @@
 #include "calibrate_output.hpp"
 
+#include <cmath>
+
 #include "imualign/core/units.hpp"
 #include "imualign/io/atomic_file.hpp"
 #include "imualign/io/sha256.hpp"
@@ -119,6 +121,22 @@ io::CalibrationExtras field_extras(const calib::FieldCalibrationResult& r, doubl
   io::Json iv = io::Json::array();
   for (const auto& s : r.statics.intervals) iv.push_back({{"t_begin_s", s.t_begin_s}, {"t_end_s", s.t_end_s}, {"samples", s.count}});
   x.top["static_intervals"] = iv;
+  io::Json dropped = io::Json::array();
+  for (const auto& d : r.poses.dropped) dropped.push_back({{"t_begin_s", d.t_begin_s}, {"t_end_s", d.t_end_s}, {"reason", d.reason}});
+  x.top["pose_accounting"] = {{"found", r.poses.found},
+                              {"kept", r.poses.kept},
+                              {"dropped_too_short", r.poses.too_short},
+                              {"dropped_not_static", r.poses.not_static},
+                              {"dropped_residual_inconsistent", r.poses.inconsistent},
+                              {"dropped", dropped}};
+  io::Json trials = io::Json::array();
+  for (const auto& t : r.trials) {
+    io::Json row = {{"multiplier", t.multiplier}, {"intervals", t.intervals}, {"consistent", t.consistent}};
+    if (std::isfinite(t.rms_norm_error_m_s2)) row["rms_norm_error_m_s2"] = t.rms_norm_error_m_s2;
+    if (std::isfinite(t.reduced_chi2)) row["reduced_chi2"] = t.reduced_chi2;
+    trials.push_back(row);
+  }
+  x.top["threshold_trials"] = trials;
   x.top["metrics"] = {{"rms_norm_error_m_s2", r.metrics.rms_norm_error_m_s2},
                       {"rms_direction_error_deg", units::rad_to_deg(r.metrics.rms_direction_error_rad)},
                       {"max_direction_error_deg", units::rad_to_deg(r.metrics.max_direction_error_rad)}};

@@ -59,6 +59,8 @@ int run_field(const FieldFlags& f) {
   const io::Json j = io::imu_calibration_to_json(imu, field_extras(r, f.gravity_m_s2));
   write_calibration(f.out, j);
   const bool suspect = imu.suspect();
+  std::fprintf(stderr, "field-calibrate: threshold multiplier %g, poses %s\n", r.statics.threshold_multiplier,
+               r.poses.summary().c_str());
   if (f.json) {
     print_json(j);
     return suspect_exit_code("field-calibrate", suspect);

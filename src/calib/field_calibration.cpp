@@ -15,6 +15,7 @@
 #include "ceres_solve.hpp"
 #include "imualign/core/decomposition.hpp"
 #include "imualign/core/errors.hpp"
+#include "imualign/core/statistics.hpp"
 #include "imualign/core/units.hpp"
 
 namespace imualign::calib {
@@ -413,6 +414,86 @@ void refine_jointly(const io::ImuLog& log, const std::vector<StaticInterval>& iv
   update_gyro_check(log, iv, accel, gyro, static_cast<int>(pg.size()), o);
 }
 
+namespace {
+
+// Accelerometer fit on the poses with those whose gravity-norm residual is inconsistent
+// with its sigma dropped one at a time, worst first, refitting after each (docs/math.md
+// E65). Throws GeometryError when the first fit fails.
+AccelCalibration fit_consistent_poses(std::vector<StaticInterval>& kept, std::vector<StaticInterval>& dropped,
+                                      const AccelStaticOptions& ao, double pose_p_value) {
+  AccelCalibration a = calibrate_accel_static(kept, ao);
+  const std::size_t least = static_cast<std::size_t>(std::max(9, ao.min_poses));
+  while (kept.size() > least) {
+    std::size_t worst = 0;
+    double z2_worst = -1.0;
+    for (std::size_t k = 0; k < kept.size(); ++k) {
+      const double s2 = a.pose_sigma_m_s2[k] * a.pose_sigma_m_s2[k] + ao.model_error_m_s2 * ao.model_error_m_s2;
+      if (!(s2 > 0)) return a;  // no noise estimate: nothing to test against
+      const double z2 = a.residuals[k].residual_m_s2 * a.residuals[k].residual_m_s2 / s2;
+      if (z2 > z2_worst) {
+        z2_worst = z2;
+        worst = k;
+      }
+    }
+    if (!(chi2_sf(z2_worst, 1.0) < pose_p_value / static_cast<double>(kept.size()))) break;
+    std::vector<StaticInterval> fewer = kept;
+    fewer.erase(fewer.begin() + static_cast<std::ptrdiff_t>(worst));
+    try {
+      AccelCalibration b = calibrate_accel_static(fewer, ao);
+      dropped.push_back(kept[worst]);
+      kept = std::move(fewer);
+      a = std::move(b);
+    } catch (const GeometryError&) {
+      break;  // the poses left would not determine the fit: keep the pose
+    }
+  }
+  return a;
+}
+
+double reduced_chi2(const AccelCalibration& a) { return a.estimate.check.dof > 0 ? a.estimate.check.chi2 / a.estimate.check.dof : std::nan(""); }
+
+bool overlaps(const StaticInterval& a, const StaticInterval& b) { return a.first < b.first + b.count && b.first < a.first + a.count; }
+
+// PoseAccounting of the chosen multiplier (see the header).
+PoseAccounting account_poses(const io::ImuLog& log, const StaticDetectionOptions& chosen, double loosest,
+                             const std::vector<StaticInterval>& kept, const std::vector<StaticInterval>& inconsistent) {
+  PoseAccounting pa;
+  pa.kept = static_cast<int>(kept.size());
+  for (const auto& s : inconsistent) pa.dropped.push_back({s.t_begin_s, s.t_end_s, "residual inconsistent"});
+  pa.inconsistent = static_cast<int>(inconsistent.size());
+  StaticDetectionOptions runs = chosen;  // every run at least one window long
+  runs.min_static_s = std::min(chosen.window_s, chosen.min_static_s);
+  const StaticDetection all = detect_static_intervals(log, runs);
+  const auto min_count = static_cast<std::size_t>(std::llround(chosen.min_static_s / log.sample_interval_s));
+  for (const auto& s : all.intervals) {
+    if (s.count >= min_count) continue;
+    pa.dropped.push_back({s.t_begin_s, s.t_end_s, "too short"});
+    ++pa.too_short;
+  }
+  if (loosest > chosen.threshold_multiplier) {
+    StaticDetectionOptions lo = chosen;
+    lo.threshold_multiplier = loosest;
+    for (const auto& s : detect_static_intervals(log, lo).intervals) {
+      bool touched = false;
+      for (const auto& r : all.intervals) touched = touched || overlaps(s, r);
+      if (touched) continue;
+      pa.dropped.push_back({s.t_begin_s, s.t_end_s, "not static enough"});
+      ++pa.not_static;
+    }
+  }
+  pa.found = pa.kept + pa.too_short + pa.not_static + pa.inconsistent;
+  return pa;
+}
+
+}  // namespace
+
+std::string PoseAccounting::summary() const {
+  std::ostringstream s;
+  s << "found " << found << ", kept " << kept << ", dropped " << (found - kept) << " (" << too_short << " too short, "
+    << not_static << " not static enough, " << inconsistent << " residual inconsistent)";
+  return s.str();
+}
+
 FieldCalibrationResult field_calibrate(const io::ImuLog& log, const FieldCalibrationOptions& o) {
   FieldCalibrationResult out;
   AccelStaticOptions ao = o.accel;
@@ -423,9 +504,11 @@ FieldCalibrationResult field_calibrate(const io::ImuLog& log, const FieldCalibra
   } else {
     multipliers.push_back(o.statics.threshold_multiplier);
   }
-  double best = std::numeric_limits<double>::infinity();
   std::string last_error;
-  int most_intervals = 0;
+  int most_intervals = 0, best_kept = 0;
+  double best_chi2 = std::numeric_limits<double>::infinity();
+  std::vector<StaticInterval> best_dropped;
+  StaticDetectionOptions chosen = o.statics;
   for (double m : multipliers) {
     StaticDetectionOptions so = o.statics;
     so.threshold_multiplier = m;
@@ -433,27 +516,36 @@ FieldCalibrationResult field_calibrate(const io::ImuLog& log, const FieldCalibra
     MultiplierTrial trial;
     trial.multiplier = m;
     trial.intervals = static_cast<int>(d.intervals.size());
-    trial.rms_norm_error_m_s2 = std::nan("");
+    trial.rms_norm_error_m_s2 = trial.reduced_chi2 = std::nan("");
     most_intervals = std::max(most_intervals, trial.intervals);
     try {
-      AccelCalibration a = calibrate_accel_static(d.intervals, ao);
+      std::vector<StaticInterval> dropped;
+      AccelCalibration a = fit_consistent_poses(d.intervals, dropped, ao, o.pose_p_value);
+      trial.consistent = static_cast<int>(d.intervals.size());
       trial.rms_norm_error_m_s2 = a.rms_norm_error_m_s2;
-      if (a.rms_norm_error_m_s2 < best) {
-        best = a.rms_norm_error_m_s2;
+      trial.reduced_chi2 = reduced_chi2(a);
+      // Most consistent poses; among equals, the reduced chi-square nearest the noise.
+      const double c2 = std::isnan(trial.reduced_chi2) ? std::numeric_limits<double>::max() : trial.reduced_chi2;
+      if (trial.consistent > best_kept || (trial.consistent == best_kept && c2 < best_chi2)) {
+        best_kept = trial.consistent;
+        best_chi2 = c2;
         out.statics = std::move(d);
         out.accel = std::move(a);
+        best_dropped = std::move(dropped);
+        chosen = so;
       }
     } catch (const GeometryError& e) {
       last_error = e.what();
     }
     out.trials.push_back(trial);
   }
-  if (!std::isfinite(best)) {
+  if (best_kept == 0) {
     std::ostringstream msg;
     msg << "field calibration: no threshold gave enough usable static poses (at most " << most_intervals
         << " found, " << std::max(9, ao.min_poses) << " needed): " << last_error;
     throw GeometryError(msg.str());
   }
+  out.poses = account_poses(log, chosen, multipliers.back(), out.statics.intervals, best_dropped);
   check_static_intervals(log, out.statics.intervals, o.checks);
   out.gyro = calibrate_gyro_between_poses(log, out.statics.intervals, out.accel, o);
   if (o.joint_refinement) refine_jointly(log, out.statics.intervals, out.accel, out.gyro, o);
@@ -463,7 +555,8 @@ FieldCalibrationResult field_calibrate(const io::ImuLog& log, const FieldCalibra
                                            out.gyro.estimate.bias_si, ao.gravity_m_s2);
   std::ostringstream note;
   note << out.statics.intervals.size() << " static intervals at threshold multiplier " << out.statics.threshold_multiplier
-       << " (searched " << multipliers.size() << " values, kept the best gravity-norm fit)";
+       << " (searched " << multipliers.size()
+       << " values, kept the one with the most poses consistent with the noise); poses " << out.poses.summary();
   out.notes.push_back(note.str());
   for (const auto& n : out.statics.notes) out.notes.push_back(n);
   for (const auto& n : log.notes) out.notes.push_back(n);

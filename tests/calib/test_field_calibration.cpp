@@ -8,6 +8,7 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <random>
 
 #include "coverage.hpp"
 #include "imu_sim.hpp"
@@ -51,6 +52,67 @@ TEST(FieldCalibration, RecoversSimulatedTruthWithinReportedSigma100Seeds) {
   test::expect_coverage(zab, 300, 0.6, 1.5);
   test::expect_coverage(zg, 900, 0.6, 1.5);
   test::expect_coverage(zb, 300, 0.6, 1.5);
+}
+
+// Issue 13 item 6: a low-noise accelerometer (0.003 m/s^2 per sample) whose initial 20 s
+// rest is quieter than its 38 later, hand-held poses: each later hold gets extra white
+// "vibration" noise of 0.3 to 1.6 times the sensor's (seeded), so at the strictest
+// threshold (2 x the rest's variance) only about half the holds count as static. The
+// user gives the rest (init_static_s, imu_tk's protocol), which is where the issue arose.
+sim::ImuPoseSim quiet_rest_session(std::uint64_t seed, sim::ImuPoseSimOptions& o) {
+  o = test::field_truth(39, seed);
+  o.first_hold_s = 20.0;
+  o.accel_noise.arw_rad_rts = 0.0003;
+  auto sim = sim::simulate_imu_poses(o);
+  std::mt19937_64 rng(seed * 7919 + 17);
+  std::normal_distribution<double> n01(0.0, 1.0);
+  std::uniform_real_distribution<double> c(0.3, 1.6);
+  for (std::size_t p = 1; p < sim.hold_first.size(); ++p) {
+    const double s = c(rng) * 0.003;
+    for (std::size_t i = sim.hold_first[p]; i < sim.hold_first[p] + sim.hold_count[p]; ++i)
+      sim.log.accel_m_s2[i] += s * Eigen::Vector3d(n01(rng), n01(rng), n01(rng));
+  }
+  return sim;
+}
+
+TEST(FieldCalibration, ThresholdKeepsTheMostConsistentPosesWhenTheRestIsQuieter) {
+  test::ZBlock za("M_a");
+  double ss_new = 0.0, ss_strict = 0.0, worst_z = 0.0;
+  int lowest_cost_strictest = 0;
+  const int seeds = 10;
+  for (std::uint64_t seed = 1; seed <= seeds; ++seed) {
+    sim::ImuPoseSimOptions o;
+    const auto sim = quiet_rest_session(seed, o);
+    calib::FieldCalibrationOptions fo;
+    fo.accel.gravity_m_s2 = o.gravity_m_s2;
+    fo.statics.init_static_s = o.first_hold_s;
+    const auto r = calib::field_calibrate(sim.log, fo);
+    calib::FieldCalibrationOptions strict = fo;
+    strict.statics.threshold_multiplier = 2.0;
+    const auto rs = calib::field_calibrate(sim.log, strict);
+    // The old rule (lowest rms of |f| - g) and where it would have gone.
+    double best = 1e300, best_m = 0.0;
+    for (const auto& t : r.trials)
+      if (t.rms_norm_error_m_s2 < best) best = t.rms_norm_error_m_s2, best_m = t.multiplier;
+    lowest_cost_strictest += best_m == 2.0;
+    std::printf("seed %d: chosen x%g poses %s; strictest x2 keeps %zu; lowest cost at x%g\n", static_cast<int>(seed),
+                r.statics.threshold_multiplier, r.poses.summary().c_str(), rs.statics.intervals.size(), best_m);
+    EXPECT_GE(r.poses.kept, 37) << "seed " << seed << ": " << r.poses.summary();
+    EXPECT_EQ(r.poses.found, r.poses.kept + r.poses.too_short + r.poses.not_static + r.poses.inconsistent);
+    EXPECT_LT(rs.statics.intervals.size(), 30u) << "the strictest threshold should lose poses in this session";
+    ss_new += (r.accel.estimate.M - o.M_accel).squaredNorm();
+    ss_strict += (rs.accel.estimate.M - o.M_accel).squaredNorm();
+    for (int i = 0; i < 3; ++i)
+      for (int j = i; j < 3; ++j) {
+        za.add(r.accel.estimate.M(i, j), o.M_accel(i, j), r.accel.estimate.sigma_M(i, j));
+        worst_z = std::max(worst_z, std::fabs(r.accel.estimate.M(i, j) - o.M_accel(i, j)) / r.accel.estimate.sigma_M(i, j));
+      }
+  }
+  std::printf("M_a rms error over %d seeds: chosen %.3g, strictest %.3g; lowest cost at the strictest in %d; worst |z| %.2f\n",
+              seeds, std::sqrt(ss_new / seeds), std::sqrt(ss_strict / seeds), lowest_cost_strictest, worst_z);
+  EXPECT_LT(ss_new, ss_strict);
+  EXPECT_LT(worst_z, 3.5);  // within its reported 3 sigma (60 entries: one beyond 3.5 has p 0.03)
+  test::expect_coverage(za, 6 * seeds, 0.5, 1.8);
 }
 
 TEST(FieldCalibration, NoWorseThanImuTkOnTheT265Log) {

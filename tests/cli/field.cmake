@@ -9,7 +9,7 @@ set(t265 ${IMUALIGN_SHARED_DATA}/imu_tk_t265)
          --gravity-m-s2 9.8016 --compare-imu-tk-acc ${t265}/t265_test_imu_acc.calib
          --compare-imu-tk-gyro ${t265}/t265_test_imu_gyro.calib --out field_t265.json
     EXIT 3
-    STDOUT "static intervals.*imualign +rms\\(\\|a\\| - g\\) 0\\.018.*rms 0\\.[0-9]+ deg.*imu_tk +rms\\(\\|a\\| - g\\) 0\\.0185.*rms 1\\.7.*accelerometer: SUSPECT: chi2.*gyro: SUSPECT: chi2.*time rebuilt"
+    STDOUT "static intervals.*imualign +rms\\(\\|a\\| - g\\) 0\\.018.*rms 0\\.[0-9]+ deg.*imu_tk +rms\\(\\|a\\| - g\\) 0\\.018[0-9].*rms 1\\.7.*accelerometer: SUSPECT: chi2.*gyro: SUSPECT: chi2.*time rebuilt"
     STDERR "field-calibrate: the result is SUSPECT \\(exit code 3\\)"
     MUST_EXIST field_t265.json)
   # The T265's pose means scatter 0.006 m/s^2 and its moves 0.15 deg beyond white noise
@@ -18,7 +18,7 @@ set(t265 ${IMUALIGN_SHARED_DATA}/imu_tk_t265)
     REQUIRES ${t265}/t265_acc.mat ${t265}/t265_gyr.mat
     ARGS field-calibrate --imu-tk-acc ${t265}/t265_acc.mat --imu-tk-gyro ${t265}/t265_gyr.mat --rebuild-time
          --gravity-m-s2 9.8016 --accel-model-error-m-s2 0.006 --gyro-model-error-deg 0.15
-    STDOUT "accelerometer: chi2 [0-9.]+ for 36 degrees of freedom, p = [0-9.e-]+: the residuals are consistent with the noise of the pose means and a model error of 0\\.006 m/s\\^2\n  gyro: chi2 [0-9.]+ for 79 degrees of freedom.*consistent.*model error of 0\\.15 deg")
+    STDOUT "accelerometer: chi2 [0-9.]+ for 37 degrees of freedom, p = [0-9.e-]+: the residuals are consistent with the noise of the pose means and a model error of 0\\.006 m/s\\^2\n  gyro: chi2 [0-9.]+ for 81 degrees of freedom.*consistent.*model error of 0\\.15 deg")
   imualign_cli_test(NAME field.t265_coarse_time_refused
     REQUIRES ${t265}/t265_acc.mat ${t265}/t265_gyr.mat
     ARGS field-calibrate --imu-tk-acc ${t265}/t265_acc.mat --imu-tk-gyro ${t265}/t265_gyr.mat --out field_bad.json
@@ -33,3 +33,11 @@ set(imucal ${IMUALIGN_SHARED_DATA}/imucal)
     REQUIRES ${imucal}/annotated_session.csv
     ARGS calibrate-accel --imucal ${imucal}/annotated_session.csv --sample-rate-hz 204.8 --gravity-m-s2 9.81
     STDOUT "K_a\n +208\\.5456726376261.*b_g +1\\.96068620443173.*residual check: not tested: the Ferraris closed form")
+# Issue 13 item 6: the threshold search says how many poses it found, kept and dropped, and why.
+  imualign_cli_test(NAME field.t265_pose_accounting
+    REQUIRES ${t265}/t265_acc.mat ${t265}/t265_gyr.mat
+    ARGS field-calibrate --imu-tk-acc ${t265}/t265_acc.mat --imu-tk-gyro ${t265}/t265_gyr.mat --rebuild-time
+         --gravity-m-s2 9.8016 --json
+    EXIT 3
+    STDOUT "\"pose_accounting\": {\n +\"found\": 48,\n +\"kept\": 46,\n +\"dropped_too_short\": 2,.*\"reason\": \"too short\".*\"threshold_trials\": \\[\n +{\n +\"multiplier\": 2"
+    STDERR "field-calibrate: threshold multiplier 7, poses found 48, kept 46, dropped 2 \\(2 too short, 0 not static enough, 0 residual inconsistent\\)")

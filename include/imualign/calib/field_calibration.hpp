@@ -4,8 +4,13 @@
 // docs/math.md section 5). The user rests the IMU in many orientations and turns it by hand
 // between them. Then:
 //  1. static intervals are detected (static_detection.hpp); the threshold multiplier is
-//     searched over imu_tk's range 2..10 and the one whose poses fit the gravity norm best
-//     (lowest rms of |f| - g) is kept;
+//     searched over imu_tk's range 2..10. At each, the accelerometer is fitted and the pose
+//     whose gravity-norm residual is least consistent with its predicted sigma is dropped
+//     and the fit repeated while that residual fails a per-pose chi-square bound
+//     (docs/math.md E65); the multiplier that keeps the most consistent poses wins (ties:
+//     the lowest reduced chi-square against the noise). Not the lowest cost: a stricter
+//     threshold keeps fewer, quieter poses and always fits them better (issue 13 item 6).
+//     PoseAccounting says how many poses were found, kept and dropped, and why;
 //  2. the accelerometer is calibrated on the static poses (accel_static.hpp, least
 //     squares: f = T_a K_a (a - b_a), T_a upper triangular, which defines the body frame);
 //  3. the gyro is calibrated by integrating it from the end of each pose to the start of
@@ -15,7 +20,12 @@
 //     (imu_tk's general misalignment, 6 angles), K_g = diag(s_g). R_k is the product of
 //     exp(omega dt) over the samples (midpoint rate per step).
 //     Solved with Ceres (automatic derivatives). The gyro bias is the mean over all
-//     static intervals (or a parameter when estimate_gyro_bias is set).
+//     static intervals (or a parameter when estimate_gyro_bias is set). Each interval's
+//     own mean is compared with it (GyroFieldCalibration::bias_check, docs/math.md E66):
+//     when the between-interval scatter exceeds the white noise (p < bias_drift_p_value),
+//     the bias drifts; its extra variance tau^2 (per axis, random effects) enters the
+//     reported bias sigma, each move then uses the bias interpolated between the means of
+//     the poses around it, and the move check's variance carries the interpolation's error.
 //  4. (joint_refinement) both sets of parameters are refined together, each residual
 //     weighted by its stage's sigma; this departs from Tedaldi et al.'s two stages.
 // Initial values come from the data: the accelerometer from an ellipsoid fit, the gyro
@@ -51,6 +61,16 @@ struct FieldCalibrationOptions {
   double model_error_rad = 0.0;
   // Scale factors of both triads near 1 (core/scale_check.hpp); accel.scale_check is not used here.
   ScaleCheckOptions scale_check;
+  // Threshold search: a pose is dropped when P(chi2_1 > (r / sigma)^2) is below
+  // pose_p_value / poses (Bonferroni over the poses of the fit), r its gravity-norm
+  // residual and sigma^2 its noise plus the fit's extra scatter plus accel.model_error_m_s2^2.
+  double pose_p_value = kDefaultSuspectPValue;
+  // Gyro bias drift: the per-interval bias means are tested against their white noise;
+  // below this p-value the drift is modelled (tau^2 in the sigma, interpolated bias per move).
+  double bias_drift_p_value = 0.05;
+  // Drift accepted by the bias check: 1 sigma per axis of an interval's bias about the
+  // session mean beyond white noise (rad/s), added in quadrature. 0: white noise alone.
+  double bias_model_error_rad_s = 0.0;
 };
 
 struct GyroFieldCalibration {
@@ -67,7 +87,16 @@ struct GyroFieldCalibration {
   double initial_scale = 1.0;                         // the data-derived starting scale
   double residual_rms = 0.0;                          // rms of the gravity-direction residual components
   double residual_sigma = 0.0;                        // the same with dof correction (weight of the joint step)
-  Eigen::Vector3d bias_var_rad2_s2 = Eigen::Vector3d::Zero();  // variance of the pooled static bias
+  Eigen::Vector3d bias_var_rad2_s2 = Eigen::Vector3d::Zero();  // variance of the pooled static bias (white noise)
+  // Between-interval bias scatter: per-axis extra variance beyond white noise (0 when no
+  // drift is detected), and the check of the interval means against the white noise (and
+  // bias_model_error_rad_s), chi2 per axis with poses - 1 dof. A suspect bias_check also
+  // makes estimate.check suspect (its summary is appended). The reported bias sigma is
+  // sqrt(white-noise variance of the pooled mean + drift_var): the bias at a time of the session.
+  Eigen::Vector3d drift_var_rad2_s2 = Eigen::Vector3d::Zero();
+  Eigen::Vector3d bias_spread_rad_s = Eigen::Vector3d::Zero();  // max - min of the interval means, per axis
+  bool drift_modelled = false;
+  ResidualCheck bias_check;
   std::vector<double> parameters;                     // (yz, zy, zx, xz, xy, yx, sx, sy, sz[, bx, by, bz])
   int moves = 0;
 };
@@ -90,13 +119,32 @@ FieldMetrics evaluate_field_calibration(const io::ImuLog& log, const std::vector
 
 struct MultiplierTrial {
   double multiplier = 0.0;
-  int intervals = 0;
-  double rms_norm_error_m_s2 = 0.0;  // NaN when too few intervals or the fit failed
+  int intervals = 0;                 // static intervals detected
+  int consistent = 0;                // kept after dropping inconsistent poses (0 when the fit failed)
+  double rms_norm_error_m_s2 = 0.0;  // of the kept poses; NaN when too few intervals or the fit failed
+  double reduced_chi2 = 0.0;         // of the kept poses against their noise (and model error); NaN likewise
+};
+
+struct DroppedPose {
+  double t_begin_s = 0.0, t_end_s = 0.0;
+  std::string reason;  // "too short", "not static enough", "residual inconsistent"
+};
+
+// Poses at the chosen threshold: found = kept + too_short + not_static + inconsistent.
+// too_short: static runs at the chosen threshold at least one variance window long but
+// shorter than min_static_s; not_static: intervals static at the loosest multiplier
+// searched that no static run at the chosen one touches; inconsistent: dropped by the
+// per-pose residual bound.
+struct PoseAccounting {
+  int found = 0, kept = 0, too_short = 0, not_static = 0, inconsistent = 0;
+  std::vector<DroppedPose> dropped;
+  std::string summary() const;  // "found 41, kept 39, dropped 2 (0 too short, 1 not static enough, 1 residual inconsistent)"
 };
 
 struct FieldCalibrationResult {
   StaticDetection statics;
   std::vector<MultiplierTrial> trials;
+  PoseAccounting poses;
   AccelCalibration accel;
   GyroFieldCalibration gyro;
   FieldMetrics metrics;
