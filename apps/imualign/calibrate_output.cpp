@@ -4,6 +4,7 @@
 
 #include "imualign/core/units.hpp"
 #include "imualign/io/atomic_file.hpp"
+#include "imualign/io/model_json.hpp"
 #include "imualign/io/sha256.hpp"
 
 namespace imualign::cli {
@@ -117,6 +118,9 @@ io::CalibrationExtras field_extras(const calib::FieldCalibrationResult& r, doubl
   x.gyro["imu_tk_K"] = io::to_json(r.gyro.K);
   x.gyro["moves"] = r.gyro.moves;
   x.gyro["residual_rms"] = r.gyro.residual_rms;
+  x.gyro["bias_check"] = io::residual_check_to_json(r.gyro.bias_check);
+  x.gyro["bias_drift_var_rad2_s2"] = io::to_json(r.gyro.drift_var_rad2_s2);
+  x.gyro["bias_spread_rad_s"] = io::to_json(r.gyro.bias_spread_rad_s);
   x.top["gravity_m_s2"] = gravity_m_s2;
   io::Json iv = io::Json::array();
   for (const auto& s : r.statics.intervals) iv.push_back({{"t_begin_s", s.t_begin_s}, {"t_end_s", s.t_end_s}, {"samples", s.count}});

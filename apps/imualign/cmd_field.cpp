@@ -25,7 +25,7 @@ struct FieldFlags {
   bool rebuild_time = false;
   bool json = false;
   double suspect_p_value = kDefaultSuspectPValue;
-  double accel_model_error_m_s2 = 0.0, gyro_model_error_deg = 0.0;
+  double accel_model_error_m_s2 = 0.0, gyro_model_error_deg = 0.0, gyro_bias_model_error_rad_s = 0.0;
   bool allow_unusual_scale = false;
 };
 
@@ -47,6 +47,7 @@ int run_field(const FieldFlags& f) {
   o.suspect_p_value = f.suspect_p_value;
   o.accel.model_error_m_s2 = f.accel_model_error_m_s2;
   o.model_error_rad = units::deg_to_rad(f.gyro_model_error_deg);
+  o.bias_model_error_rad_s = f.gyro_bias_model_error_rad_s;
   o.scale_check.allow_unusual = f.allow_unusual_scale;
   calib::FieldCalibrationResult r = calib::field_calibrate(log, o);
   std::vector<InputDigest> inputs =
@@ -61,6 +62,10 @@ int run_field(const FieldFlags& f) {
   const bool suspect = imu.suspect();
   std::fprintf(stderr, "field-calibrate: threshold multiplier %g, poses %s\n", r.statics.threshold_multiplier,
                r.poses.summary().c_str());
+  std::fprintf(stderr, "field-calibrate: gyro bias %.3g %.3g %.3g rad/s +/- %.2g %.2g %.2g (%s)\n", r.gyro.estimate.bias_si(0),
+               r.gyro.estimate.bias_si(1), r.gyro.estimate.bias_si(2), r.gyro.estimate.sigma_bias_si(0),
+               r.gyro.estimate.sigma_bias_si(1), r.gyro.estimate.sigma_bias_si(2),
+               r.gyro.drift_modelled ? "drift between the static intervals included" : "white noise; no drift detected");
   if (f.json) {
     print_json(j);
     return suspect_exit_code("field-calibrate", suspect);
@@ -124,6 +129,11 @@ Subcommand add_field_calibrate(CLI::App& root) {
   app->add_option("--gyro-model-error-deg", f->gyro_model_error_deg,
                   "Residual check: unmodelled error accepted per move (1 sigma per component of the gravity-direction "
                   "residual, deg)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  app->add_option("--gyro-bias-model-error-rad-s", f->gyro_bias_model_error_rad_s,
+                  "Residual check: gyro bias drift accepted between the static intervals (1 sigma per axis of an "
+                  "interval's bias about the session mean, rad/s)")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
   return {app, [f] { return run_field(*f); }};

@@ -62,7 +62,8 @@ struct MoveData {
   const std::vector<double>* t;
   std::size_t i0, i1;
   Eigen::Vector3d u0, u1;
-  Eigen::Vector3d bias;
+  Eigen::Vector3d bias;                                    // absolute bias (fixed-bias stage)
+  Eigen::Vector3d bias_offset = Eigen::Vector3d::Zero();  // drift: added to an estimated bias
 };
 
 template <bool kEstimateBias>
@@ -71,7 +72,7 @@ struct MoveResidual : MoveData {
   template <typename T>
   bool operator()(const T* p, T* r) const {
     Eigen::Matrix<T, 3, 1> b = bias.cast<T>();
-    if constexpr (kEstimateBias) b = Eigen::Matrix<T, 3, 1>(p[9], p[10], p[11]);
+    if constexpr (kEstimateBias) b = Eigen::Matrix<T, 3, 1>(p[9], p[10], p[11]) + bias_offset.cast<T>();
     T q[4];
     integrate_move(*g, *t, i0, i1, gyro_tk(p), b, q);
     const Eigen::Matrix<T, 3, 1> d = propagate_direction(q, u0) - u1.cast<T>();  // Tedaldi et al. eq. 14
@@ -105,7 +106,8 @@ struct JointMoveResidual {
     const Eigen::Matrix<T, 3, 1> u0 = (Aa * (a0.cast<T>() - ba)).normalized();
     const Eigen::Matrix<T, 3, 1> u1 = (Aa * (a1.cast<T>() - ba)).normalized();
     T q[4];
-    integrate_move(*d.g, *d.t, d.i0, d.i1, gyro_tk(pg), Eigen::Matrix<T, 3, 1>(pb[0], pb[1], pb[2]), q);
+    const Eigen::Matrix<T, 3, 1> b = Eigen::Matrix<T, 3, 1>(pb[0], pb[1], pb[2]) + d.bias_offset.cast<T>();
+    integrate_move(*d.g, *d.t, d.i0, d.i1, gyro_tk(pg), b, q);
     const T qc[4] = {q[0], -q[1], -q[2], -q[3]};
     Eigen::Matrix<T, 3, 1> pr;
     ceres::QuaternionRotatePoint(qc, u0.data(), pr.data());
@@ -125,6 +127,8 @@ struct BiasPrior {
 };
 
 // Gyro model, imu_tk form and covariance from the parameters (9 or 12) and their covariance.
+// The bias's variance gets r.drift_var_rad2_s2 added: the reported sigma is that of the
+// bias at a time of the session (docs/math.md E66).
 void set_gyro_parameters(GyroFieldCalibration& r, const std::vector<double>& p, const Eigen::MatrixXd& covp,
                          const Eigen::Vector3d& bias, const Eigen::Vector3d& bias_var, bool estimate_bias) {
   const int P = static_cast<int>(p.size());
@@ -146,6 +150,7 @@ void set_gyro_parameters(GyroFieldCalibration& r, const std::vector<double>& p, 
   r.parameters = p;
   r.estimate.covariance = G * covp * G.transpose();
   if (!estimate_bias) r.estimate.covariance.bottomRightCorner<3, 3>() = bias_var.asDiagonal();
+  r.estimate.covariance.bottomRightCorner<3, 3>().diagonal() += r.drift_var_rad2_s2;
   const Eigen::Matrix<double, 12, 1> v = model_vec(p);
   for (int i = 0; i < 9; ++i) r.estimate.M(i / 3, i % 3) = v(i);
   r.estimate.bias_si = v.tail<3>();
@@ -153,6 +158,11 @@ void set_gyro_parameters(GyroFieldCalibration& r, const std::vector<double>& p, 
   r.K = Eigen::Vector3d(p[6], p[7], p[8]);
   complete_estimate(r.estimate);
   r.estimate.A = gyro_tk(p.data());  // exactly T K
+}
+
+// Variance of the pooled bias level: white noise, plus tau^2 / poses under drift (E66).
+Eigen::Vector3d bias_level_var(const GyroFieldCalibration& r, std::size_t poses) {
+  return r.bias_var_rad2_s2 + r.drift_var_rad2_s2 / static_cast<double>(std::max<std::size_t>(poses, 1));
 }
 
 double angle_between(const Eigen::Vector3d& a, const Eigen::Vector3d& b) { return std::atan2(a.cross(b).norm(), a.dot(b)); }
@@ -174,6 +184,7 @@ void update_gyro_check(const io::ImuLog& log, const std::vector<StaticInterval>&
     return;
   }
   arw2 /= n;
+  const Eigen::Vector3d level_var = bias_level_var(r, iv.size());
   std::vector<double> dir_var;  // per-component variance of each pose's gravity direction
   for (const auto& s : iv) {
     const Eigen::Matrix3d c = accel.estimate.A * s.accel_cov_of_mean_m2_s4 * accel.estimate.A.transpose();
@@ -183,14 +194,17 @@ void update_gyro_check(const io::ImuLog& log, const std::vector<StaticInterval>&
   for (std::size_t k = 0; k + 1 < iv.size(); ++k) {
     const std::size_t i0 = iv[k].first + iv[k].count - 1, i1 = iv[k + 1].first;
     double q[4];
-    integrate_move<double>(log.gyro_rad_s, log.t_s, i0, i1, r.estimate.A, r.estimate.bias_si, q);
+    const bool drift = k < r.move_bias_offset_rad_s.size();
+    const Eigen::Vector3d b = r.estimate.bias_si + (drift ? r.move_bias_offset_rad_s[k] : Eigen::Vector3d::Zero());
+    const double bias_var = level_var.mean() + (drift ? r.move_bias_var_rad2_s2[k].mean() : 0.0);
+    integrate_move<double>(log.gyro_rad_s, log.t_s, i0, i1, r.estimate.A, b, q);
     const Eigen::Vector3d u0 = accel.calibrate(iv[k].mean_accel_m_s2).normalized();
     const Eigen::Vector3d u1 = accel.calibrate(iv[k + 1].mean_accel_m_s2).normalized();
     const double T = log.t_s[i1] - log.t_s[i0];
     // Per-component variance of r_k = R_k^T u_k - u_k+1 (Tedaldi et al. eq. 14; docs/trust.md):
-    // direction noise of both poses, ARW^2 T and sigma_b^2 T^2 over the move, model error.
-    const double var =
-        dir_var[k] + dir_var[k + 1] + arw2 * T + r.bias_var_rad2_s2.mean() * T * T + o.model_error_rad * o.model_error_rad;
+    // direction noise of both poses, ARW^2 T and sigma_b^2 T^2 over the move (sigma_b: of
+    // the pooled bias, or of the move's interpolated one under drift, E66), model error.
+    const double var = dir_var[k] + dir_var[k + 1] + arw2 * T + bias_var * T * T + o.model_error_rad * o.model_error_rad;
     chi2 += (propagate_direction(q, u0) - u1).squaredNorm() / var;
   }
   std::ostringstream against;
@@ -200,6 +214,81 @@ void update_gyro_check(const io::ImuLog& log, const std::vector<StaticInterval>&
   note_suspect(r.estimate.notes, r.estimate.check,
                "a move may hold a shock or a saturated turn, the time stamps may be wrong, or the gyro has errors the "
                "model does not describe; look at the direction error per move");
+  // The bias check (E66) is part of the gyro's verdict: a drift beyond the claimed noise is never passed silently.
+  if (r.bias_check.tested) {
+    r.estimate.check.summary += "; bias between the static intervals: " + r.bias_check.summary;
+    if (r.bias_check.suspect) {
+      r.estimate.check.suspect = true;
+      std::ostringstream advice;
+      advice.precision(3);
+      advice << "the gyro bias drifts between the static intervals (interval means spread " << r.bias_spread_rad_s.x() << ", "
+             << r.bias_spread_rad_s.y() << ", " << r.bias_spread_rad_s.z()
+             << " rad/s); warm the IMU up before recording, record a shorter session, or accept the drift as bias model error";
+      r.estimate.notes.push_back("SUSPECT: bias: " + r.bias_check.summary + "; " + advice.str());
+    }
+  }
+}
+
+// Per-interval gyro bias means against their white noise (docs/math.md E66): the check,
+// and under drift its extra variance tau^2 per axis and each move's interpolated bias.
+void model_bias_drift(const std::vector<StaticInterval>& iv, const Eigen::Vector3d& bias, GyroFieldCalibration& r,
+                      const FieldCalibrationOptions& o) {
+  const std::size_t K = iv.size();
+  const int dof = static_cast<int>(K) - 1;
+  std::vector<Eigen::Vector3d> v(K);  // white-noise variance of each interval's mean
+  Eigen::Vector3d chi2 = Eigen::Vector3d::Zero(), lo = iv[0].mean_gyro_rad_s, hi = lo;
+  bool noisy = true;
+  for (std::size_t k = 0; k < K; ++k) {
+    v[k] = iv[k].gyro_var_rad2_s2 / static_cast<double>(std::max<std::size_t>(iv[k].count, 1));
+    noisy = noisy && (v[k].array() > 0).all();
+    lo = lo.cwiseMin(iv[k].mean_gyro_rad_s);
+    hi = hi.cwiseMax(iv[k].mean_gyro_rad_s);
+  }
+  r.bias_spread_rad_s = hi - lo;
+  if (!noisy || dof < 1) {
+    r.bias_check = untested_check("the static intervals show no gyro noise");
+    return;
+  }
+  const double me2 = o.bias_model_error_rad_s * o.bias_model_error_rad_s;
+  for (std::size_t k = 0; k < K; ++k)
+    chi2 += ((iv[k].mean_gyro_rad_s - bias).array().square() / (v[k].array() + me2)).matrix();
+  std::ostringstream against;
+  against << "the white noise of each interval's mean";
+  if (o.bias_model_error_rad_s > 0) against << " and a bias model error of " << o.bias_model_error_rad_s << " rad/s";
+  r.bias_check = chi2_check_per_axis(chi2, dof, o.suspect_p_value, against.str());
+  // tau^2 per axis where the scatter (against the white noise alone) is significant.
+  for (int a = 0; a < 3; ++a) {
+    const auto chi2_at = [&](double t2) {
+      double c = 0.0;
+      for (std::size_t k = 0; k < K; ++k) c += std::pow(iv[k].mean_gyro_rad_s(a) - bias(a), 2) / (v[k](a) + t2);
+      return c;
+    };
+    if (!(chi2_sf(chi2_at(0.0), dof) < o.bias_drift_p_value)) continue;
+    double t_lo = 0.0, t_hi = 1e-12;
+    while (chi2_at(t_hi) > dof) t_hi *= 4.0;
+    for (int it = 0; it < 100; ++it) {
+      const double mid = 0.5 * (t_lo + t_hi);
+      (chi2_at(mid) > dof ? t_lo : t_hi) = mid;
+    }
+    r.drift_var_rad2_s2(a) = t_hi;
+  }
+  r.drift_modelled = (r.drift_var_rad2_s2.array() > 0).any();
+  if (!r.drift_modelled) return;
+  // Bias during move k: the mean of the two poses around it, shrunk towards the pooled
+  // bias by w = tau^2 / (tau^2 + var of that mean); its error variance w * var (E66).
+  for (std::size_t k = 0; k + 1 < K; ++k) {
+    Eigen::Vector3d off, var;
+    for (int a = 0; a < 3; ++a) {
+      const double m = 0.5 * (iv[k].mean_gyro_rad_s(a) + iv[k + 1].mean_gyro_rad_s(a)) - bias(a);
+      const double vm = 0.25 * (v[k](a) + v[k + 1](a));
+      const double t2 = r.drift_var_rad2_s2(a);
+      const double w = t2 > 0 ? t2 / (t2 + vm) : 0.0;
+      off(a) = w * m;
+      var(a) = w * vm;
+    }
+    r.move_bias_offset_rad_s.push_back(off);
+    r.move_bias_var_rad2_s2.push_back(var);
+  }
 }
 
 }  // namespace
@@ -285,6 +374,11 @@ GyroFieldCalibration calibrate_gyro_between_poses(const io::ImuLog& log, const s
     bias_var += s.gyro_var_rad2_s2 * static_cast<double>(s.count) / n_static;
   }
   bias_var /= n_static;  // variance of the pooled mean (white-noise assumption)
+  r.bias_var_rad2_s2 = bias_var;
+  model_bias_drift(iv, bias, r, o);
+  const auto offset = [&](int k) {
+    return r.drift_modelled ? r.move_bias_offset_rad_s[static_cast<std::size_t>(k)] : Eigen::Vector3d::Zero();
+  };
   std::vector<Eigen::Vector3d> u;
   for (const auto& s : iv) u.push_back(accel.calibrate(s.mean_accel_m_s2).normalized());
   // Initial scale from the data: observed tilt angles against tilts integrated at unit scale.
@@ -293,7 +387,7 @@ GyroFieldCalibration calibrate_gyro_between_poses(const io::ImuLog& log, const s
     const auto& a = iv[static_cast<std::size_t>(k)];
     double q[4];
     integrate_move<double>(log.gyro_rad_s, log.t_s, a.first + a.count - 1, iv[static_cast<std::size_t>(k) + 1].first,
-                           Eigen::Matrix3d::Identity(), bias, q);
+                           Eigen::Matrix3d::Identity(), Eigen::Vector3d(bias + offset(k)), q);
     const double pred = angle_between(propagate_direction(q, u[static_cast<std::size_t>(k)]), u[static_cast<std::size_t>(k)]);
     const double obs = angle_between(u[static_cast<std::size_t>(k) + 1], u[static_cast<std::size_t>(k)]);
     num += obs * pred;
@@ -309,7 +403,7 @@ GyroFieldCalibration calibrate_gyro_between_poses(const io::ImuLog& log, const s
     const auto& a = iv[static_cast<std::size_t>(k)];
     const auto& b = iv[static_cast<std::size_t>(k) + 1];
     const MoveData f{&log.gyro_rad_s, &log.t_s, a.first + a.count - 1, b.first, u[static_cast<std::size_t>(k)],
-                     u[static_cast<std::size_t>(k) + 1], bias};
+                     u[static_cast<std::size_t>(k) + 1], bias + offset(k), offset(k)};
     ceres::CostFunction* cost =
         o.estimate_gyro_bias
             ? static_cast<ceres::CostFunction*>(
@@ -341,14 +435,19 @@ GyroFieldCalibration calibrate_gyro_between_poses(const io::ImuLog& log, const s
   r.residual_rms = std::sqrt(2.0 * cost / nres);
   r.residual_sigma = std::sqrt(s2);
   r.moves = moves;
-  r.bias_var_rad2_s2 = bias_var;
   r.estimate.condition_number = cond;
-  set_gyro_parameters(r, p, s2 * (J.transpose() * J).inverse(), bias, bias_var, o.estimate_gyro_bias);
+  set_gyro_parameters(r, p, s2 * (J.transpose() * J).inverse(), bias, bias_level_var(r, iv.size()), o.estimate_gyro_bias);
   update_gyro_check(log, iv, accel, r, P, o);
   std::ostringstream note;
   note << "gyro: " << moves << " moves, Ceres " << iterations << " iterations, initial scale "
        << r.initial_scale << " (from the tilt angles), bias "
        << (o.estimate_gyro_bias ? "estimated" : "= mean over the static intervals (Earth rate ignored)");
+  if (r.drift_modelled) {
+    note.precision(3);
+    note << "; the bias drifts between the static intervals: extra 1 sigma " << std::sqrt(r.drift_var_rad2_s2.x()) << ", "
+         << std::sqrt(r.drift_var_rad2_s2.y()) << ", " << std::sqrt(r.drift_var_rad2_s2.z())
+         << " rad/s per axis in its sigma, each move uses the bias of the poses around it";
+  }
   r.estimate.notes.push_back(note.str());
   return r;
 }
@@ -367,7 +466,8 @@ void refine_jointly(const io::ImuLog& log, const std::vector<StaticInterval>& iv
                              nullptr, pa.data());
   }
   for (std::size_t k = 0; k + 1 < iv.size(); ++k) {
-    const MoveData d{&log.gyro_rad_s, &log.t_s, iv[k].first + iv[k].count - 1, iv[k + 1].first, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), bias};
+    const Eigen::Vector3d off = gyro.drift_modelled ? gyro.move_bias_offset_rad_s[k] : Eigen::Vector3d::Zero();
+    const MoveData d{&log.gyro_rad_s, &log.t_s, iv[k].first + iv[k].count - 1, iv[k + 1].first, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), bias, off};
     problem.AddResidualBlock(new ceres::AutoDiffCostFunction<JointMoveResidual, 3, 9, 9, 3>(new JointMoveResidual{
                                  d, iv[k].mean_accel_m_s2, iv[k + 1].mean_accel_m_s2, 1.0 / gyro.residual_sigma}),
                              nullptr, pa.data(), pg.data(), pb.data());
@@ -376,7 +476,7 @@ void refine_jointly(const io::ImuLog& log, const std::vector<StaticInterval>& iv
   const bool bias_known = (gyro.bias_var_rad2_s2.array() > 0).all();
   if (bias_known) {
     problem.AddResidualBlock(new ceres::AutoDiffCostFunction<BiasPrior, 3, 3>(
-                                 new BiasPrior{bias, gyro.bias_var_rad2_s2.cwiseSqrt().cwiseInverse()}),
+                                 new BiasPrior{bias, bias_level_var(gyro, iv.size()).cwiseSqrt().cwiseInverse()}),
                              nullptr, pb.data());
   } else {
     problem.AddParameterBlock(pb.data(), 3);
@@ -401,10 +501,10 @@ void refine_jointly(const io::ImuLog& log, const std::vector<StaticInterval>& iv
     // Gyro parameters and bias together: (pg, pb) as the 12-parameter form.
     std::vector<double> p12 = pg;
     for (int i = 0; i < 3; ++i) p12.push_back(pb(i));
-    set_gyro_parameters(gyro, p12, cov.block(9, 9, 12, 12), pb, gyro.bias_var_rad2_s2, true);
+    set_gyro_parameters(gyro, p12, cov.block(9, 9, 12, 12), pb, bias_level_var(gyro, iv.size()), true);
     gyro.parameters.resize(9);
   } else {
-    set_gyro_parameters(gyro, pg, cov.block(9, 9, 9, 9), bias, gyro.bias_var_rad2_s2, false);
+    set_gyro_parameters(gyro, pg, cov.block(9, 9, 9, 9), bias, bias_level_var(gyro, iv.size()), false);
   }
   std::ostringstream note;
   note << "joint refinement of accelerometer and gyro: " << iterations << " iterations, chi2/dof "

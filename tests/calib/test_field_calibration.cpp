@@ -115,6 +115,91 @@ TEST(FieldCalibration, ThresholdKeepsTheMostConsistentPosesWhenTheRestIsQuieter)
   test::expect_coverage(za, 6 * seeds, 0.5, 1.8);
 }
 
+// Issue 13 item 6, gyro bias drift: 39 poses over 117 s with a T265-like gyro (1.4e-3
+// rad/s per sample at 100 Hz, so 1e-4 rad/s per 2 s pose mean) whose bias random-walks
+// (K = 5e-5 rad/s/sqrt(s) per axis, seeded: about 5e-4 rad/s over the session). The truth
+// is known per sample. The reported bias sigma is that of the bias at a time of the
+// session (docs/math.md E66), so z^2 = mean over the samples of (b(t) - b_hat)^2 / sigma^2.
+struct DriftSession {
+  sim::ImuPoseSimOptions o;
+  sim::ImuPoseSim sim;
+  std::vector<Eigen::Vector3d> bias;  // true bias per sample
+};
+DriftSession drift_session(std::uint64_t seed, double rrw_rad_s_rts) {
+  DriftSession d;
+  d.o = test::field_truth(39, seed);
+  d.o.gyro_noise.arw_rad_rts = 1.4e-4;
+  d.sim = sim::simulate_imu_poses(d.o);
+  std::mt19937_64 rng(seed * 104729 + 5);
+  std::normal_distribution<double> n01(0.0, 1.0);
+  Eigen::Vector3d w = Eigen::Vector3d::Zero();
+  const double step = rrw_rad_s_rts * std::sqrt(d.sim.log.sample_interval_s);
+  for (auto& g : d.sim.log.gyro_rad_s) {
+    g += w;
+    d.bias.push_back(d.o.gyro.b_rad_s + w);
+    w += step * Eigen::Vector3d(n01(rng), n01(rng), n01(rng));
+  }
+  return d;
+}
+
+TEST(FieldCalibration, GyroBiasDriftIsInItsSigmaAndFlagged) {
+  const int seeds = 30;
+  double z2 = 0.0, z2_white = 0.0, spread = 0.0;
+  int flagged = 0, modelled = 0, n = 0;
+  for (std::uint64_t seed = 1; seed <= seeds; ++seed) {
+    const auto d = drift_session(seed, 5e-5);
+    calib::FieldCalibrationOptions fo;
+    fo.accel.gravity_m_s2 = d.o.gravity_m_s2;
+    const auto r = calib::field_calibrate(d.sim.log, fo);
+    for (int a = 0; a < 3; ++a) {
+      double ss = 0.0;
+      for (const auto& b : d.bias) ss += std::pow(b(a) - r.gyro.estimate.bias_si(a), 2);
+      ss /= static_cast<double>(d.bias.size());
+      z2 += ss / std::pow(r.gyro.estimate.sigma_bias_si(a), 2);
+      z2_white += ss / r.gyro.bias_var_rad2_s2(a);
+      ++n;
+    }
+    spread += r.gyro.bias_spread_rad_s.mean() / seeds;
+    flagged += r.gyro.bias_check.suspect && r.gyro.estimate.check.suspect;
+    modelled += r.gyro.drift_modelled;
+    if (seed == 1) std::printf("drift seed 1: %s\n", r.gyro.estimate.check.summary.c_str());
+  }
+  std::printf("bias drift, %d seeds: error/sigma rms %.3f (white-noise sigma alone %.3g), interval means spread %.3g rad/s, "
+              "drift modelled %d, flagged %d\n",
+              seeds, std::sqrt(z2 / n), std::sqrt(z2_white / n), spread, modelled, flagged);
+  EXPECT_GT(std::sqrt(z2 / n), 0.7);
+  EXPECT_LT(std::sqrt(z2 / n), 1.3);
+  EXPECT_GT(std::sqrt(z2_white / n), 3.0) << "the session should drift well beyond the white noise";
+  EXPECT_GE(flagged, seeds - 1);
+  // The same drift accepted as bias model error (1 sigma about the mean: the spread / 3) passes.
+  const auto d = drift_session(1, 5e-5);
+  calib::FieldCalibrationOptions fo;
+  fo.accel.gravity_m_s2 = d.o.gravity_m_s2;
+  fo.bias_model_error_rad_s = 3e-4;
+  EXPECT_FALSE(calib::field_calibrate(d.sim.log, fo).gyro.bias_check.suspect);
+}
+
+TEST(FieldCalibration, NoDriftSessionPassesTheBiasCheckAtItsNominalRate) {
+  const int seeds = 30;
+  double z2 = 0.0;
+  int suspect = 0, modelled = 0, n = 0;
+  for (std::uint64_t seed = 1; seed <= seeds; ++seed) {
+    const auto d = drift_session(seed, 0.0);
+    calib::FieldCalibrationOptions fo;
+    fo.accel.gravity_m_s2 = d.o.gravity_m_s2;
+    const auto r = calib::field_calibrate(d.sim.log, fo);
+    for (int a = 0; a < 3; ++a, ++n) z2 += std::pow((r.gyro.estimate.bias_si(a) - d.o.gyro.b_rad_s(a)) / r.gyro.estimate.sigma_bias_si(a), 2);
+    suspect += r.gyro.estimate.check.suspect;
+    modelled += r.gyro.drift_modelled;
+  }
+  std::printf("no drift, %d seeds: bias error/sigma rms %.3f, drift modelled %d, suspect %d\n", seeds, std::sqrt(z2 / n),
+              modelled, suspect);
+  EXPECT_GT(std::sqrt(z2 / n), 0.7);
+  EXPECT_LT(std::sqrt(z2 / n), 1.3);
+  EXPECT_LE(suspect, 2);   // about 4 in 1000 expected (move check and three bias axes at p 1e-3)
+  EXPECT_LE(modelled, 8);  // 1 - 0.95^3 = 14 % of seeds expected (p 0.05 per axis): 4 of 30
+}
+
 TEST(FieldCalibration, NoWorseThanImuTkOnTheT265Log) {
   const std::string dir = std::string(IMUALIGN_SHARED_DATA) + "/imu_tk_t265";
   if (!std::filesystem::exists(dir + "/t265_acc.mat")) GTEST_SKIP() << "shared data absent: " << dir;

@@ -12,13 +12,14 @@ set(t265 ${IMUALIGN_SHARED_DATA}/imu_tk_t265)
     STDOUT "static intervals.*imualign +rms\\(\\|a\\| - g\\) 0\\.018.*rms 0\\.[0-9]+ deg.*imu_tk +rms\\(\\|a\\| - g\\) 0\\.018[0-9].*rms 1\\.7.*accelerometer: SUSPECT: chi2.*gyro: SUSPECT: chi2.*time rebuilt"
     STDERR "field-calibrate: the result is SUSPECT \\(exit code 3\\)"
     MUST_EXIST field_t265.json)
-  # The T265's pose means scatter 0.006 m/s^2 and its moves 0.15 deg beyond white noise
-  # (docs/trust.md): accepted as model error, the same log passes the residual checks.
+  # The T265's pose means scatter 0.006 m/s^2, its moves 0.15 deg and its gyro bias 5e-4
+  # rad/s beyond white noise (docs/trust.md, docs/field.md): accepted as model error, the
+  # same log passes the residual checks.
   imualign_cli_test(NAME field.t265_model_error_accepted
     REQUIRES ${t265}/t265_acc.mat ${t265}/t265_gyr.mat
     ARGS field-calibrate --imu-tk-acc ${t265}/t265_acc.mat --imu-tk-gyro ${t265}/t265_gyr.mat --rebuild-time
-         --gravity-m-s2 9.8016 --accel-model-error-m-s2 0.006 --gyro-model-error-deg 0.15
-    STDOUT "accelerometer: chi2 [0-9.]+ for 37 degrees of freedom, p = [0-9.e-]+: the residuals are consistent with the noise of the pose means and a model error of 0\\.006 m/s\\^2\n  gyro: chi2 [0-9.]+ for 81 degrees of freedom.*consistent.*model error of 0\\.15 deg")
+         --gravity-m-s2 9.8016 --accel-model-error-m-s2 0.006 --gyro-model-error-deg 0.15 --gyro-bias-model-error-rad-s 5e-4
+    STDOUT "accelerometer: chi2 [0-9.]+ for 37 degrees of freedom, p = [0-9.e-]+: the residuals are consistent with the noise of the pose means and a model error of 0\\.006 m/s\\^2\n  gyro: chi2 [0-9.]+ for 81 degrees of freedom.*consistent.*model error of 0\\.15 deg; bias between the static intervals: chi2 [0-9.]+ for 45 degrees of freedom on axis [xyz], p = [0-9.e-]+: the residuals are consistent with the white noise of each interval's mean and a bias model error of 0\\.0005 rad/s")
   imualign_cli_test(NAME field.t265_coarse_time_refused
     REQUIRES ${t265}/t265_acc.mat ${t265}/t265_gyr.mat
     ARGS field-calibrate --imu-tk-acc ${t265}/t265_acc.mat --imu-tk-gyro ${t265}/t265_gyr.mat --out field_bad.json
@@ -40,4 +41,11 @@ set(imucal ${IMUALIGN_SHARED_DATA}/imucal)
          --gravity-m-s2 9.8016 --json
     EXIT 3
     STDOUT "\"pose_accounting\": {\n +\"found\": 48,\n +\"kept\": 46,\n +\"dropped_too_short\": 2,.*\"reason\": \"too short\".*\"threshold_trials\": \\[\n +{\n +\"multiplier\": 2"
-    STDERR "field-calibrate: threshold multiplier 7, poses found 48, kept 46, dropped 2 \\(2 too short, 0 not static enough, 0 residual inconsistent\\)")
+    STDERR "field-calibrate: threshold multiplier 7, poses found 48, kept 46, dropped 2 \\(2 too short, 0 not static enough, 0 residual inconsistent\\)\nfield-calibrate: gyro bias 0\\.00367 -0\\.00173 -0\\.00357 rad/s \\+/- 0\\.00049 0\\.00055 0\\.00048 \\(drift between the static intervals included\\)")
+# The bias drift of the T265 (5e-4 rad/s, white-noise sigma 2.5e-5) is flagged, not passed silently.
+  imualign_cli_test(NAME field.t265_bias_drift_flagged
+    REQUIRES ${t265}/t265_acc.mat ${t265}/t265_gyr.mat
+    ARGS field-calibrate --imu-tk-acc ${t265}/t265_acc.mat --imu-tk-gyro ${t265}/t265_gyr.mat --rebuild-time
+         --gravity-m-s2 9.8016 --accel-model-error-m-s2 0.006 --gyro-model-error-deg 0.15
+    EXIT 3
+    STDOUT "gyro: chi2 [0-9.]+ for 81 degrees of freedom, p = [0-9.e-]+: the residuals are consistent with the accelerometer and gyro noise over each move and a model error of 0\\.15 deg; bias between the static intervals: SUSPECT: chi2 [0-9.e+]+ for 45 degrees of freedom.*note: SUSPECT: bias: .*the gyro bias drifts between the static intervals")

@@ -97,6 +97,9 @@ struct GyroFieldCalibration {
   Eigen::Vector3d bias_spread_rad_s = Eigen::Vector3d::Zero();  // max - min of the interval means, per axis
   bool drift_modelled = false;
   ResidualCheck bias_check;
+  // Per move (empty when no drift is modelled): bias offset from estimate.bias_si used
+  // while integrating the move, and the per-axis variance of the bias during the move.
+  std::vector<Eigen::Vector3d> move_bias_offset_rad_s, move_bias_var_rad2_s2;
   std::vector<double> parameters;                     // (yz, zy, zx, xz, xy, yx, sx, sy, sz[, bx, by, bz])
   int moves = 0;
 };
