@@ -327,7 +327,7 @@ FieldMetrics evaluate_field_calibration(const io::ImuLog& log, const std::vector
 // gyro turns through during a move (its path, integral of |G - b| dt) is never less than
 // the tilt that gravity shows, and on the most direct of many hand moves it is about the
 // tilt. The smallest path/tilt ratio over the moves that tilt more than 20 deg is therefore
-// about the gyro's scale, from above (1.107 on the T265 session of ../shared/data, so a
+// about the gyro's scale, from above (1.108 on the T265 session of ../shared/data, so a
 // slip is named when the ratio is 0.9 to 1.35 times its factor): outside [min_scale, max_scale] it names the unit slip.
 static void check_turn_against_tilt(const io::ImuLog& log, const std::vector<StaticInterval>& iv, const std::vector<Eigen::Vector3d>& u,
                                     const Eigen::Vector3d& bias, const ScaleCheckOptions& o) {
