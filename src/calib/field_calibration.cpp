@@ -1,6 +1,7 @@
 #include "imualign/calib/field_calibration.hpp"
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -516,36 +517,92 @@ void refine_jointly(const io::ImuLog& log, const std::vector<StaticInterval>& iv
 
 namespace {
 
+// Extra scatter of the pose residuals beyond their noise, robustly: the smallest tau^2 >= 0
+// with median_k r_k^2 / (n_k + tau^2) at most the chi2_1 median times (K - 9) / K (the fit
+// absorbs 9 degrees of freedom). A few bad poses cannot inflate it and hide themselves, as
+// they would in the chi2 = dof estimate of the fit's weights (docs/math.md E65).
+double robust_extra_var(const AccelCalibration& a, double model_var) {
+  const std::size_t K = a.residuals.size();
+  const double target = 0.45493642311957283 * static_cast<double>(K - std::min<std::size_t>(K, 9)) / static_cast<double>(K);
+  const auto median_at = [&](double t2) {
+    std::vector<double> z2;
+    for (const auto& r : a.residuals) z2.push_back(r.residual_m_s2 * r.residual_m_s2 / (r.sigma_m_s2 * r.sigma_m_s2 + model_var + t2));
+    std::nth_element(z2.begin(), z2.begin() + static_cast<std::ptrdiff_t>(K / 2), z2.end());
+    return z2[K / 2];
+  };
+  if (!(target > 0) || median_at(0.0) <= target) return 0.0;
+  double lo = 0.0, hi = 1e-12;
+  while (median_at(hi) > target) hi *= 4.0;
+  for (int it = 0; it < 100; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (median_at(mid) > target ? lo : hi) = mid;
+  }
+  return hi;
+}
+
+// Gravity-norm residual of a pose predicted by a fit that did not use it, and the variance
+// of that prediction from the fit's covariance of (M_a, b_a) (numerical gradient).
+std::pair<double, double> predicted_residual(const AccelCalibration& a, const Eigen::Vector3d& mean_m_s2, double g) {
+  const auto norm_at = [&](const Eigen::Matrix<double, 12, 1>& q) {
+    Eigen::Matrix3d M;
+    for (int i = 0; i < 9; ++i) M(i / 3, i % 3) = q(i);
+    return (M.inverse() * (mean_m_s2 - q.tail<3>())).norm();
+  };
+  Eigen::Matrix<double, 12, 1> q;
+  for (int i = 0; i < 9; ++i) q(i) = a.estimate.M(i / 3, i % 3);
+  q.tail<3>() = a.estimate.bias_si;
+  Eigen::Matrix<double, 12, 1> grad;
+  for (int c = 0; c < 12; ++c) {
+    const double h = 1e-7 * std::max(1.0, std::fabs(q(c)));
+    auto qp = q, qm = q;
+    qp(c) += h;
+    qm(c) -= h;
+    grad(c) = (norm_at(qp) - norm_at(qm)) / (2.0 * h);
+  }
+  return {norm_at(q) - g, std::max(0.0, grad.dot(a.estimate.covariance * grad))};
+}
+
 // Accelerometer fit on the poses with those whose gravity-norm residual is inconsistent
-// with its sigma dropped one at a time, worst first, refitting after each (docs/math.md
-// E65). Throws GeometryError when the first fit fails.
+// with its sigma dropped one at a time, refitting after each (docs/math.md E65). The
+// candidate is the pose least consistent in the fit with all; it is tested by the fit
+// without it (its deleted residual, against its noise, the prediction's variance, that
+// fit's robust extra scatter and the model error), since a bad pose pulls the fit that
+// includes it and smears its error over the others. Throws GeometryError when the first
+// fit fails.
 AccelCalibration fit_consistent_poses(std::vector<StaticInterval>& kept, std::vector<StaticInterval>& dropped,
                                       const AccelStaticOptions& ao, double pose_p_value) {
   AccelCalibration a = calibrate_accel_static(kept, ao);
   const std::size_t least = static_cast<std::size_t>(std::max(9, ao.min_poses));
-  while (kept.size() > least) {
+  const double model_var = ao.model_error_m_s2 * ao.model_error_m_s2;
+  while (kept.size() > least && pose_p_value > 0) {
+    for (const auto& r : a.residuals)
+      if (!(r.sigma_m_s2 > 0)) return a;  // no noise estimate: nothing to test against
+    const double extra = robust_extra_var(a, model_var);
     std::size_t worst = 0;
     double z2_worst = -1.0;
     for (std::size_t k = 0; k < kept.size(); ++k) {
-      const double s2 = a.pose_sigma_m_s2[k] * a.pose_sigma_m_s2[k] + ao.model_error_m_s2 * ao.model_error_m_s2;
-      if (!(s2 > 0)) return a;  // no noise estimate: nothing to test against
-      const double z2 = a.residuals[k].residual_m_s2 * a.residuals[k].residual_m_s2 / s2;
+      const auto& r = a.residuals[k];
+      const double z2 = r.residual_m_s2 * r.residual_m_s2 / (r.sigma_m_s2 * r.sigma_m_s2 + model_var + extra);
       if (z2 > z2_worst) {
         z2_worst = z2;
         worst = k;
       }
     }
-    if (!(chi2_sf(z2_worst, 1.0) < pose_p_value / static_cast<double>(kept.size()))) break;
     std::vector<StaticInterval> fewer = kept;
     fewer.erase(fewer.begin() + static_cast<std::ptrdiff_t>(worst));
+    AccelCalibration b;
     try {
-      AccelCalibration b = calibrate_accel_static(fewer, ao);
-      dropped.push_back(kept[worst]);
-      kept = std::move(fewer);
-      a = std::move(b);
+      b = calibrate_accel_static(fewer, ao);
     } catch (const GeometryError&) {
       break;  // the poses left would not determine the fit: keep the pose
     }
+    const auto [r, var_pred] = predicted_residual(b, kept[worst].mean_accel_m_s2, ao.gravity_m_s2);
+    const double n = a.residuals[worst].sigma_m_s2;
+    const double z2 = r * r / (n * n + var_pred + model_var + robust_extra_var(b, model_var));
+    if (!(chi2_sf(z2, 1.0) < pose_p_value / static_cast<double>(kept.size()))) break;
+    dropped.push_back(kept[worst]);
+    kept = std::move(fewer);
+    a = std::move(b);
   }
   return a;
 }
@@ -645,7 +702,7 @@ FieldCalibrationResult field_calibrate(const io::ImuLog& log, const FieldCalibra
         << " found, " << std::max(9, ao.min_poses) << " needed): " << last_error;
     throw GeometryError(msg.str());
   }
-  out.poses = account_poses(log, chosen, multipliers.back(), out.statics.intervals, best_dropped);
+  out.poses = account_poses(log, chosen, std::max(10.0, multipliers.back()), out.statics.intervals, best_dropped);
   check_static_intervals(log, out.statics.intervals, o.checks);
   out.gyro = calibrate_gyro_between_poses(log, out.statics.intervals, out.accel, o);
   if (o.joint_refinement) refine_jointly(log, out.statics.intervals, out.accel, out.gyro, o);

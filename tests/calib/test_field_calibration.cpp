@@ -95,11 +95,14 @@ TEST(FieldCalibration, ThresholdKeepsTheMostConsistentPosesWhenTheRestIsQuieter)
     for (const auto& t : r.trials)
       if (t.rms_norm_error_m_s2 < best) best = t.rms_norm_error_m_s2, best_m = t.multiplier;
     lowest_cost_strictest += best_m == 2.0;
-    std::printf("seed %d: chosen x%g poses %s; strictest x2 keeps %zu; lowest cost at x%g\n", static_cast<int>(seed),
-                r.statics.threshold_multiplier, r.poses.summary().c_str(), rs.statics.intervals.size(), best_m);
+    std::printf("seed %d: chosen x%g poses %s; strictest x2 %s; lowest cost at x%g\n", static_cast<int>(seed),
+                r.statics.threshold_multiplier, r.poses.summary().c_str(), rs.poses.summary().c_str(), best_m);
     EXPECT_GE(r.poses.kept, 37) << "seed " << seed << ": " << r.poses.summary();
     EXPECT_EQ(r.poses.found, r.poses.kept + r.poses.too_short + r.poses.not_static + r.poses.inconsistent);
     EXPECT_LT(rs.statics.intervals.size(), 30u) << "the strictest threshold should lose poses in this session";
+    // At the strictest threshold the lost holds are accounted for (too short or not static enough).
+    EXPECT_GE(rs.poses.found, 37) << rs.poses.summary();
+    EXPECT_GT(rs.poses.too_short + rs.poses.not_static, 10) << rs.poses.summary();
     ss_new += (r.accel.estimate.M - o.M_accel).squaredNorm();
     ss_strict += (rs.accel.estimate.M - o.M_accel).squaredNorm();
     for (int i = 0; i < 3; ++i)
@@ -113,6 +116,35 @@ TEST(FieldCalibration, ThresholdKeepsTheMostConsistentPosesWhenTheRestIsQuieter)
   EXPECT_LT(ss_new, ss_strict);
   EXPECT_LT(worst_z, 3.5);  // within its reported 3 sigma (60 entries: one beyond 3.5 has p 0.03)
   test::expect_coverage(za, 6 * seeds, 0.5, 1.8);
+}
+
+// A pose that leans (its accelerometer reads 0.3 % high, 20 times its noise) is dropped as
+// residual inconsistent, and the estimate is better without it; with pose_p_value 0 it is kept.
+TEST(FieldCalibration, APoseInconsistentWithTheNoiseIsDroppedAndReported) {
+  for (int poses : {20, 39}) {
+    const auto o = test::field_truth(poses, 8);
+    auto sim = sim::simulate_imu_poses(o);
+    const std::size_t bad = 7;
+    for (std::size_t i = sim.hold_first[bad]; i < sim.hold_first[bad] + sim.hold_count[bad]; ++i)
+      sim.log.accel_m_s2[i] = o.b_accel_m_s2 + 1.003 * (sim.log.accel_m_s2[i] - o.b_accel_m_s2);
+    calib::FieldCalibrationOptions fo;
+    fo.accel.gravity_m_s2 = o.gravity_m_s2;
+    const auto r = calib::field_calibrate(sim.log, fo);
+    fo.pose_p_value = 0.0;
+    const auto keep_all = calib::field_calibrate(sim.log, fo);
+    std::printf("%d poses, one leaning: %s; M_a error %.3g (all kept: %.3g)\n", poses, r.poses.summary().c_str(),
+                (r.accel.estimate.M - o.M_accel).norm(), (keep_all.accel.estimate.M - o.M_accel).norm());
+    EXPECT_EQ(r.poses.inconsistent, 1) << r.poses.summary();
+    EXPECT_EQ(r.poses.kept, poses - 1);
+    ASSERT_EQ(r.poses.dropped.size(), 1u);
+    EXPECT_EQ(r.poses.dropped[0].reason, "residual inconsistent");
+    EXPECT_GE(r.poses.dropped[0].t_begin_s, sim.log.t_s[sim.hold_first[bad]] - 0.5);
+    EXPECT_LE(r.poses.dropped[0].t_end_s, sim.log.t_s[sim.hold_first[bad] + sim.hold_count[bad] - 1] + 0.5);
+    EXPECT_EQ(keep_all.poses.inconsistent, 0);
+    EXPECT_TRUE(keep_all.accel.estimate.check.suspect);
+    EXPECT_FALSE(r.accel.estimate.check.suspect) << r.accel.estimate.check.summary;
+    EXPECT_LT((r.accel.estimate.M - o.M_accel).norm(), (keep_all.accel.estimate.M - o.M_accel).norm());
+  }
 }
 
 // Issue 13 item 6, gyro bias drift: 39 poses over 117 s with a T265-like gyro (1.4e-3

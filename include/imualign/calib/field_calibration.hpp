@@ -63,7 +63,9 @@ struct FieldCalibrationOptions {
   ScaleCheckOptions scale_check;
   // Threshold search: a pose is dropped when P(chi2_1 > (r / sigma)^2) is below
   // pose_p_value / poses (Bonferroni over the poses of the fit), r its gravity-norm
-  // residual and sigma^2 its noise plus the fit's extra scatter plus accel.model_error_m_s2^2.
+  // residual predicted by the fit without it, sigma^2 its noise plus that prediction's
+  // variance plus the poses' extra scatter (a robust, median-based estimate, so that a few
+  // bad poses cannot hide themselves) plus accel.model_error_m_s2^2 (E65). 0: none dropped.
   double pose_p_value = kDefaultSuspectPValue;
   // Gyro bias drift: the per-interval bias means are tested against their white noise;
   // below this p-value the drift is modelled (tau^2 in the sigma, interpolated bias per move).
@@ -135,8 +137,8 @@ struct DroppedPose {
 
 // Poses at the chosen threshold: found = kept + too_short + not_static + inconsistent.
 // too_short: static runs at the chosen threshold at least one variance window long but
-// shorter than min_static_s; not_static: intervals static at the loosest multiplier
-// searched that no static run at the chosen one touches; inconsistent: dropped by the
+// shorter than min_static_s; not_static: intervals static at multiplier 10 (imu_tk's
+// loosest, or the given multiplier if larger) that no static run at the chosen one touches; inconsistent: dropped by the
 // per-pose residual bound.
 struct PoseAccounting {
   int found = 0, kept = 0, too_short = 0, not_static = 0, inconsistent = 0;
