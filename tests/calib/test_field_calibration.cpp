@@ -178,6 +178,7 @@ TEST(FieldCalibration, GyroBiasDriftIsInItsSigmaAndFlagged) {
   const int seeds = 30;
   double z2 = 0.0, z2_white = 0.0, spread = 0.0;
   int flagged = 0, modelled = 0, n = 0;
+  test::ZBlock zg("M_g drift");  // the gyro's M keeps its coverage under drift (moves use the local bias)
   for (std::uint64_t seed = 1; seed <= seeds; ++seed) {
     const auto d = drift_session(seed, 5e-5);
     calib::FieldCalibrationOptions fo;
@@ -191,6 +192,7 @@ TEST(FieldCalibration, GyroBiasDriftIsInItsSigmaAndFlagged) {
       z2_white += ss / r.gyro.bias_var_rad2_s2(a);
       ++n;
     }
+    zg.add(r.gyro.estimate.M, d.o.gyro.M, r.gyro.estimate.sigma_M);
     spread += r.gyro.bias_spread_rad_s.mean() / seeds;
     flagged += r.gyro.bias_check.suspect && r.gyro.estimate.check.suspect;
     modelled += r.gyro.drift_modelled;
@@ -203,6 +205,7 @@ TEST(FieldCalibration, GyroBiasDriftIsInItsSigmaAndFlagged) {
   EXPECT_LT(std::sqrt(z2 / n), 1.3);
   EXPECT_GT(std::sqrt(z2_white / n), 3.0) << "the session should drift well beyond the white noise";
   EXPECT_GE(flagged, seeds - 1);
+  test::expect_coverage(zg, 9 * seeds, 0.6, 1.5);
   // The same drift accepted as bias model error (1 sigma about the mean: the spread / 3) passes.
   const auto d = drift_session(1, 5e-5);
   calib::FieldCalibrationOptions fo;
