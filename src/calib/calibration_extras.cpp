@@ -1,6 +1,9 @@
 #include "imualign/calib/calibration_extras.hpp"
 
+#include <cmath>
+
 #include "imualign/core/units.hpp"
+#include "imualign/io/model_json.hpp"
 
 namespace imualign::calib {
 namespace {
@@ -113,10 +116,29 @@ io::CalibrationExtras field_extras(const FieldCalibrationResult& r, double gravi
   x.gyro["imu_tk_K"] = io::to_json(r.gyro.K);
   x.gyro["moves"] = r.gyro.moves;
   x.gyro["residual_rms"] = r.gyro.residual_rms;
+  x.gyro["bias_check"] = io::residual_check_to_json(r.gyro.bias_check);
+  x.gyro["bias_drift_var_rad2_s2"] = io::to_json(r.gyro.drift_var_rad2_s2);
+  x.gyro["bias_spread_rad_s"] = io::to_json(r.gyro.bias_spread_rad_s);
   x.top["gravity_m_s2"] = gravity_m_s2;
   io::Json iv = io::Json::array();
   for (const auto& s : r.statics.intervals) iv.push_back({{"t_begin_s", s.t_begin_s}, {"t_end_s", s.t_end_s}, {"samples", s.count}});
   x.top["static_intervals"] = iv;
+  io::Json dropped = io::Json::array();
+  for (const auto& d : r.poses.dropped) dropped.push_back({{"t_begin_s", d.t_begin_s}, {"t_end_s", d.t_end_s}, {"reason", d.reason}});
+  x.top["pose_accounting"] = {{"found", r.poses.found},
+                              {"kept", r.poses.kept},
+                              {"dropped_too_short", r.poses.too_short},
+                              {"dropped_not_static", r.poses.not_static},
+                              {"dropped_residual_inconsistent", r.poses.inconsistent},
+                              {"dropped", dropped}};
+  io::Json trials = io::Json::array();
+  for (const auto& t : r.trials) {
+    io::Json row = {{"multiplier", t.multiplier}, {"intervals", t.intervals}, {"consistent", t.consistent}};
+    if (std::isfinite(t.rms_norm_error_m_s2)) row["rms_norm_error_m_s2"] = t.rms_norm_error_m_s2;
+    if (std::isfinite(t.reduced_chi2)) row["reduced_chi2"] = t.reduced_chi2;
+    trials.push_back(row);
+  }
+  x.top["threshold_trials"] = trials;
   x.top["metrics"] = {{"rms_norm_error_m_s2", r.metrics.rms_norm_error_m_s2},
                       {"rms_direction_error_deg", units::rad_to_deg(r.metrics.rms_direction_error_rad)},
                       {"max_direction_error_deg", units::rad_to_deg(r.metrics.max_direction_error_rad)}};

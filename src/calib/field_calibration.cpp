@@ -1,6 +1,7 @@
 #include "imualign/calib/field_calibration.hpp"
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -15,6 +16,7 @@
 #include "ceres_solve.hpp"
 #include "imualign/core/decomposition.hpp"
 #include "imualign/core/errors.hpp"
+#include "imualign/core/statistics.hpp"
 #include "imualign/core/units.hpp"
 
 namespace imualign::calib {
@@ -61,7 +63,8 @@ struct MoveData {
   const std::vector<double>* t;
   std::size_t i0, i1;
   Eigen::Vector3d u0, u1;
-  Eigen::Vector3d bias;
+  Eigen::Vector3d bias;                                    // absolute bias (fixed-bias stage)
+  Eigen::Vector3d bias_offset = Eigen::Vector3d::Zero();  // drift: added to an estimated bias
 };
 
 template <bool kEstimateBias>
@@ -70,7 +73,7 @@ struct MoveResidual : MoveData {
   template <typename T>
   bool operator()(const T* p, T* r) const {
     Eigen::Matrix<T, 3, 1> b = bias.cast<T>();
-    if constexpr (kEstimateBias) b = Eigen::Matrix<T, 3, 1>(p[9], p[10], p[11]);
+    if constexpr (kEstimateBias) b = Eigen::Matrix<T, 3, 1>(p[9], p[10], p[11]) + bias_offset.cast<T>();
     T q[4];
     integrate_move(*g, *t, i0, i1, gyro_tk(p), b, q);
     const Eigen::Matrix<T, 3, 1> d = propagate_direction(q, u0) - u1.cast<T>();  // Tedaldi et al. eq. 14
@@ -104,7 +107,8 @@ struct JointMoveResidual {
     const Eigen::Matrix<T, 3, 1> u0 = (Aa * (a0.cast<T>() - ba)).normalized();
     const Eigen::Matrix<T, 3, 1> u1 = (Aa * (a1.cast<T>() - ba)).normalized();
     T q[4];
-    integrate_move(*d.g, *d.t, d.i0, d.i1, gyro_tk(pg), Eigen::Matrix<T, 3, 1>(pb[0], pb[1], pb[2]), q);
+    const Eigen::Matrix<T, 3, 1> b = Eigen::Matrix<T, 3, 1>(pb[0], pb[1], pb[2]) + d.bias_offset.cast<T>();
+    integrate_move(*d.g, *d.t, d.i0, d.i1, gyro_tk(pg), b, q);
     const T qc[4] = {q[0], -q[1], -q[2], -q[3]};
     Eigen::Matrix<T, 3, 1> pr;
     ceres::QuaternionRotatePoint(qc, u0.data(), pr.data());
@@ -124,6 +128,8 @@ struct BiasPrior {
 };
 
 // Gyro model, imu_tk form and covariance from the parameters (9 or 12) and their covariance.
+// The bias's variance gets r.drift_var_rad2_s2 added: the reported sigma is that of the
+// bias at a time of the session (docs/math.md E66).
 void set_gyro_parameters(GyroFieldCalibration& r, const std::vector<double>& p, const Eigen::MatrixXd& covp,
                          const Eigen::Vector3d& bias, const Eigen::Vector3d& bias_var, bool estimate_bias) {
   const int P = static_cast<int>(p.size());
@@ -145,6 +151,7 @@ void set_gyro_parameters(GyroFieldCalibration& r, const std::vector<double>& p, 
   r.parameters = p;
   r.estimate.covariance = G * covp * G.transpose();
   if (!estimate_bias) r.estimate.covariance.bottomRightCorner<3, 3>() = bias_var.asDiagonal();
+  r.estimate.covariance.bottomRightCorner<3, 3>().diagonal() += r.drift_var_rad2_s2;
   const Eigen::Matrix<double, 12, 1> v = model_vec(p);
   for (int i = 0; i < 9; ++i) r.estimate.M(i / 3, i % 3) = v(i);
   r.estimate.bias_si = v.tail<3>();
@@ -152,6 +159,11 @@ void set_gyro_parameters(GyroFieldCalibration& r, const std::vector<double>& p, 
   r.K = Eigen::Vector3d(p[6], p[7], p[8]);
   complete_estimate(r.estimate);
   r.estimate.A = gyro_tk(p.data());  // exactly T K
+}
+
+// Variance of the pooled bias level: white noise, plus tau^2 / poses under drift (E66).
+Eigen::Vector3d bias_level_var(const GyroFieldCalibration& r, std::size_t poses) {
+  return r.bias_var_rad2_s2 + r.drift_var_rad2_s2 / static_cast<double>(std::max<std::size_t>(poses, 1));
 }
 
 double angle_between(const Eigen::Vector3d& a, const Eigen::Vector3d& b) { return std::atan2(a.cross(b).norm(), a.dot(b)); }
@@ -173,6 +185,7 @@ void update_gyro_check(const io::ImuLog& log, const std::vector<StaticInterval>&
     return;
   }
   arw2 /= n;
+  const Eigen::Vector3d level_var = bias_level_var(r, iv.size());
   std::vector<double> dir_var;  // per-component variance of each pose's gravity direction
   for (const auto& s : iv) {
     const Eigen::Matrix3d c = accel.estimate.A * s.accel_cov_of_mean_m2_s4 * accel.estimate.A.transpose();
@@ -182,14 +195,17 @@ void update_gyro_check(const io::ImuLog& log, const std::vector<StaticInterval>&
   for (std::size_t k = 0; k + 1 < iv.size(); ++k) {
     const std::size_t i0 = iv[k].first + iv[k].count - 1, i1 = iv[k + 1].first;
     double q[4];
-    integrate_move<double>(log.gyro_rad_s, log.t_s, i0, i1, r.estimate.A, r.estimate.bias_si, q);
+    const bool drift = k < r.move_bias_offset_rad_s.size();
+    const Eigen::Vector3d b = r.estimate.bias_si + (drift ? r.move_bias_offset_rad_s[k] : Eigen::Vector3d::Zero());
+    const double bias_var = level_var.mean() + (drift ? r.move_bias_var_rad2_s2[k].mean() : 0.0);
+    integrate_move<double>(log.gyro_rad_s, log.t_s, i0, i1, r.estimate.A, b, q);
     const Eigen::Vector3d u0 = accel.calibrate(iv[k].mean_accel_m_s2).normalized();
     const Eigen::Vector3d u1 = accel.calibrate(iv[k + 1].mean_accel_m_s2).normalized();
     const double T = log.t_s[i1] - log.t_s[i0];
     // Per-component variance of r_k = R_k^T u_k - u_k+1 (Tedaldi et al. eq. 14; docs/trust.md):
-    // direction noise of both poses, ARW^2 T and sigma_b^2 T^2 over the move, model error.
-    const double var =
-        dir_var[k] + dir_var[k + 1] + arw2 * T + r.bias_var_rad2_s2.mean() * T * T + o.model_error_rad * o.model_error_rad;
+    // direction noise of both poses, ARW^2 T and sigma_b^2 T^2 over the move (sigma_b: of
+    // the pooled bias, or of the move's interpolated one under drift, E66), model error.
+    const double var = dir_var[k] + dir_var[k + 1] + arw2 * T + bias_var * T * T + o.model_error_rad * o.model_error_rad;
     chi2 += (propagate_direction(q, u0) - u1).squaredNorm() / var;
   }
   std::ostringstream against;
@@ -199,6 +215,81 @@ void update_gyro_check(const io::ImuLog& log, const std::vector<StaticInterval>&
   note_suspect(r.estimate.notes, r.estimate.check,
                "a move may hold a shock or a saturated turn, the time stamps may be wrong, or the gyro has errors the "
                "model does not describe; look at the direction error per move");
+  // The bias check (E66) is part of the gyro's verdict: a drift beyond the claimed noise is never passed silently.
+  if (r.bias_check.tested) {
+    r.estimate.check.summary += "; bias between the static intervals: " + r.bias_check.summary;
+    if (r.bias_check.suspect) {
+      r.estimate.check.suspect = true;
+      std::ostringstream advice;
+      advice.precision(3);
+      advice << "the gyro bias drifts between the static intervals (interval means spread " << r.bias_spread_rad_s.x() << ", "
+             << r.bias_spread_rad_s.y() << ", " << r.bias_spread_rad_s.z()
+             << " rad/s); warm the IMU up before recording, record a shorter session, or accept the drift as bias model error";
+      r.estimate.notes.push_back("SUSPECT: bias: " + r.bias_check.summary + "; " + advice.str());
+    }
+  }
+}
+
+// Per-interval gyro bias means against their white noise (docs/math.md E66): the check,
+// and under drift its extra variance tau^2 per axis and each move's interpolated bias.
+void model_bias_drift(const std::vector<StaticInterval>& iv, const Eigen::Vector3d& bias, GyroFieldCalibration& r,
+                      const FieldCalibrationOptions& o) {
+  const std::size_t K = iv.size();
+  const int dof = static_cast<int>(K) - 1;
+  std::vector<Eigen::Vector3d> v(K);  // white-noise variance of each interval's mean
+  Eigen::Vector3d chi2 = Eigen::Vector3d::Zero(), lo = iv[0].mean_gyro_rad_s, hi = lo;
+  bool noisy = true;
+  for (std::size_t k = 0; k < K; ++k) {
+    v[k] = iv[k].gyro_var_rad2_s2 / static_cast<double>(std::max<std::size_t>(iv[k].count, 1));
+    noisy = noisy && (v[k].array() > 0).all();
+    lo = lo.cwiseMin(iv[k].mean_gyro_rad_s);
+    hi = hi.cwiseMax(iv[k].mean_gyro_rad_s);
+  }
+  r.bias_spread_rad_s = hi - lo;
+  if (!noisy || dof < 1) {
+    r.bias_check = untested_check("the static intervals show no gyro noise");
+    return;
+  }
+  const double me2 = o.bias_model_error_rad_s * o.bias_model_error_rad_s;
+  for (std::size_t k = 0; k < K; ++k)
+    chi2 += ((iv[k].mean_gyro_rad_s - bias).array().square() / (v[k].array() + me2)).matrix();
+  std::ostringstream against;
+  against << "the white noise of each interval's mean";
+  if (o.bias_model_error_rad_s > 0) against << " and a bias model error of " << o.bias_model_error_rad_s << " rad/s";
+  r.bias_check = chi2_check_per_axis(chi2, dof, o.suspect_p_value, against.str());
+  // tau^2 per axis where the scatter (against the white noise alone) is significant.
+  for (int a = 0; a < 3; ++a) {
+    const auto chi2_at = [&](double t2) {
+      double c = 0.0;
+      for (std::size_t k = 0; k < K; ++k) c += std::pow(iv[k].mean_gyro_rad_s(a) - bias(a), 2) / (v[k](a) + t2);
+      return c;
+    };
+    if (!(chi2_sf(chi2_at(0.0), dof) < o.bias_drift_p_value)) continue;
+    double t_lo = 0.0, t_hi = 1e-12;
+    while (chi2_at(t_hi) > dof) t_hi *= 4.0;
+    for (int it = 0; it < 100; ++it) {
+      const double mid = 0.5 * (t_lo + t_hi);
+      (chi2_at(mid) > dof ? t_lo : t_hi) = mid;
+    }
+    r.drift_var_rad2_s2(a) = t_hi;
+  }
+  r.drift_modelled = (r.drift_var_rad2_s2.array() > 0).any();
+  if (!r.drift_modelled) return;
+  // Bias during move k: the mean of the two poses around it, shrunk towards the pooled
+  // bias by w = tau^2 / (tau^2 + var of that mean); its error variance w * var (E66).
+  for (std::size_t k = 0; k + 1 < K; ++k) {
+    Eigen::Vector3d off, var;
+    for (int a = 0; a < 3; ++a) {
+      const double m = 0.5 * (iv[k].mean_gyro_rad_s(a) + iv[k + 1].mean_gyro_rad_s(a)) - bias(a);
+      const double vm = 0.25 * (v[k](a) + v[k + 1](a));
+      const double t2 = r.drift_var_rad2_s2(a);
+      const double w = t2 > 0 ? t2 / (t2 + vm) : 0.0;
+      off(a) = w * m;
+      var(a) = w * vm;
+    }
+    r.move_bias_offset_rad_s.push_back(off);
+    r.move_bias_var_rad2_s2.push_back(var);
+  }
 }
 
 }  // namespace
@@ -237,7 +328,7 @@ FieldMetrics evaluate_field_calibration(const io::ImuLog& log, const std::vector
 // gyro turns through during a move (its path, integral of |G - b| dt) is never less than
 // the tilt that gravity shows, and on the most direct of many hand moves it is about the
 // tilt. The smallest path/tilt ratio over the moves that tilt more than 20 deg is therefore
-// about the gyro's scale, from above (1.107 on the T265 session of ../shared/data, so a
+// about the gyro's scale, from above (1.108 on the T265 session of ../shared/data, so a
 // slip is named when the ratio is 0.9 to 1.35 times its factor): outside [min_scale, max_scale] it names the unit slip.
 static void check_turn_against_tilt(const io::ImuLog& log, const std::vector<StaticInterval>& iv, const std::vector<Eigen::Vector3d>& u,
                                     const Eigen::Vector3d& bias, const ScaleCheckOptions& o) {
@@ -284,6 +375,11 @@ GyroFieldCalibration calibrate_gyro_between_poses(const io::ImuLog& log, const s
     bias_var += s.gyro_var_rad2_s2 * static_cast<double>(s.count) / n_static;
   }
   bias_var /= n_static;  // variance of the pooled mean (white-noise assumption)
+  r.bias_var_rad2_s2 = bias_var;
+  model_bias_drift(iv, bias, r, o);
+  const auto offset = [&](int k) {
+    return r.drift_modelled ? r.move_bias_offset_rad_s[static_cast<std::size_t>(k)] : Eigen::Vector3d::Zero();
+  };
   std::vector<Eigen::Vector3d> u;
   for (const auto& s : iv) u.push_back(accel.calibrate(s.mean_accel_m_s2).normalized());
   // Initial scale from the data: observed tilt angles against tilts integrated at unit scale.
@@ -292,7 +388,7 @@ GyroFieldCalibration calibrate_gyro_between_poses(const io::ImuLog& log, const s
     const auto& a = iv[static_cast<std::size_t>(k)];
     double q[4];
     integrate_move<double>(log.gyro_rad_s, log.t_s, a.first + a.count - 1, iv[static_cast<std::size_t>(k) + 1].first,
-                           Eigen::Matrix3d::Identity(), bias, q);
+                           Eigen::Matrix3d::Identity(), Eigen::Vector3d(bias + offset(k)), q);
     const double pred = angle_between(propagate_direction(q, u[static_cast<std::size_t>(k)]), u[static_cast<std::size_t>(k)]);
     const double obs = angle_between(u[static_cast<std::size_t>(k) + 1], u[static_cast<std::size_t>(k)]);
     num += obs * pred;
@@ -308,7 +404,7 @@ GyroFieldCalibration calibrate_gyro_between_poses(const io::ImuLog& log, const s
     const auto& a = iv[static_cast<std::size_t>(k)];
     const auto& b = iv[static_cast<std::size_t>(k) + 1];
     const MoveData f{&log.gyro_rad_s, &log.t_s, a.first + a.count - 1, b.first, u[static_cast<std::size_t>(k)],
-                     u[static_cast<std::size_t>(k) + 1], bias};
+                     u[static_cast<std::size_t>(k) + 1], bias + offset(k), offset(k)};
     ceres::CostFunction* cost =
         o.estimate_gyro_bias
             ? static_cast<ceres::CostFunction*>(
@@ -340,14 +436,19 @@ GyroFieldCalibration calibrate_gyro_between_poses(const io::ImuLog& log, const s
   r.residual_rms = std::sqrt(2.0 * cost / nres);
   r.residual_sigma = std::sqrt(s2);
   r.moves = moves;
-  r.bias_var_rad2_s2 = bias_var;
   r.estimate.condition_number = cond;
-  set_gyro_parameters(r, p, s2 * (J.transpose() * J).inverse(), bias, bias_var, o.estimate_gyro_bias);
+  set_gyro_parameters(r, p, s2 * (J.transpose() * J).inverse(), bias, bias_level_var(r, iv.size()), o.estimate_gyro_bias);
   update_gyro_check(log, iv, accel, r, P, o);
   std::ostringstream note;
   note << "gyro: " << moves << " moves, Ceres " << iterations << " iterations, initial scale "
        << r.initial_scale << " (from the tilt angles), bias "
        << (o.estimate_gyro_bias ? "estimated" : "= mean over the static intervals (Earth rate ignored)");
+  if (r.drift_modelled) {
+    note.precision(3);
+    note << "; the bias drifts between the static intervals: extra 1 sigma " << std::sqrt(r.drift_var_rad2_s2.x()) << ", "
+         << std::sqrt(r.drift_var_rad2_s2.y()) << ", " << std::sqrt(r.drift_var_rad2_s2.z())
+         << " rad/s per axis in its sigma, each move uses the bias of the poses around it";
+  }
   r.estimate.notes.push_back(note.str());
   return r;
 }
@@ -366,7 +467,8 @@ void refine_jointly(const io::ImuLog& log, const std::vector<StaticInterval>& iv
                              nullptr, pa.data());
   }
   for (std::size_t k = 0; k + 1 < iv.size(); ++k) {
-    const MoveData d{&log.gyro_rad_s, &log.t_s, iv[k].first + iv[k].count - 1, iv[k + 1].first, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), bias};
+    const Eigen::Vector3d off = gyro.drift_modelled ? gyro.move_bias_offset_rad_s[k] : Eigen::Vector3d::Zero();
+    const MoveData d{&log.gyro_rad_s, &log.t_s, iv[k].first + iv[k].count - 1, iv[k + 1].first, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), bias, off};
     problem.AddResidualBlock(new ceres::AutoDiffCostFunction<JointMoveResidual, 3, 9, 9, 3>(new JointMoveResidual{
                                  d, iv[k].mean_accel_m_s2, iv[k + 1].mean_accel_m_s2, 1.0 / gyro.residual_sigma}),
                              nullptr, pa.data(), pg.data(), pb.data());
@@ -375,7 +477,7 @@ void refine_jointly(const io::ImuLog& log, const std::vector<StaticInterval>& iv
   const bool bias_known = (gyro.bias_var_rad2_s2.array() > 0).all();
   if (bias_known) {
     problem.AddResidualBlock(new ceres::AutoDiffCostFunction<BiasPrior, 3, 3>(
-                                 new BiasPrior{bias, gyro.bias_var_rad2_s2.cwiseSqrt().cwiseInverse()}),
+                                 new BiasPrior{bias, bias_level_var(gyro, iv.size()).cwiseSqrt().cwiseInverse()}),
                              nullptr, pb.data());
   } else {
     problem.AddParameterBlock(pb.data(), 3);
@@ -400,10 +502,10 @@ void refine_jointly(const io::ImuLog& log, const std::vector<StaticInterval>& iv
     // Gyro parameters and bias together: (pg, pb) as the 12-parameter form.
     std::vector<double> p12 = pg;
     for (int i = 0; i < 3; ++i) p12.push_back(pb(i));
-    set_gyro_parameters(gyro, p12, cov.block(9, 9, 12, 12), pb, gyro.bias_var_rad2_s2, true);
+    set_gyro_parameters(gyro, p12, cov.block(9, 9, 12, 12), pb, bias_level_var(gyro, iv.size()), true);
     gyro.parameters.resize(9);
   } else {
-    set_gyro_parameters(gyro, pg, cov.block(9, 9, 9, 9), bias, gyro.bias_var_rad2_s2, false);
+    set_gyro_parameters(gyro, pg, cov.block(9, 9, 9, 9), bias, bias_level_var(gyro, iv.size()), false);
   }
   std::ostringstream note;
   note << "joint refinement of accelerometer and gyro: " << iterations << " iterations, chi2/dof "
@@ -411,6 +513,142 @@ void refine_jointly(const io::ImuLog& log, const std::vector<StaticInterval>& iv
   gyro.estimate.notes.push_back(note.str());
   update_accel_check(accel, o.accel.suspect_p_value, o.accel.model_error_m_s2);
   update_gyro_check(log, iv, accel, gyro, static_cast<int>(pg.size()), o);
+}
+
+namespace {
+
+// Extra scatter of the pose residuals beyond their noise, robustly: the smallest tau^2 >= 0
+// with median_k r_k^2 / (n_k + tau^2) at most the chi2_1 median times (K - 9) / K (the fit
+// absorbs 9 degrees of freedom). A few bad poses cannot inflate it and hide themselves, as
+// they would in the chi2 = dof estimate of the fit's weights (docs/math.md E65).
+double robust_extra_var(const AccelCalibration& a, double model_var) {
+  const std::size_t K = a.residuals.size();
+  const double target = 0.45493642311957283 * static_cast<double>(K - std::min<std::size_t>(K, 9)) / static_cast<double>(K);
+  const auto median_at = [&](double t2) {
+    std::vector<double> z2;
+    for (const auto& r : a.residuals) z2.push_back(r.residual_m_s2 * r.residual_m_s2 / (r.sigma_m_s2 * r.sigma_m_s2 + model_var + t2));
+    std::nth_element(z2.begin(), z2.begin() + static_cast<std::ptrdiff_t>(K / 2), z2.end());
+    return z2[K / 2];
+  };
+  if (!(target > 0) || median_at(0.0) <= target) return 0.0;
+  double lo = 0.0, hi = 1e-12;
+  while (median_at(hi) > target) hi *= 4.0;
+  for (int it = 0; it < 100; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (median_at(mid) > target ? lo : hi) = mid;
+  }
+  return hi;
+}
+
+// Gravity-norm residual of a pose predicted by a fit that did not use it, and the variance
+// of that prediction from the fit's covariance of (M_a, b_a) (numerical gradient).
+std::pair<double, double> predicted_residual(const AccelCalibration& a, const Eigen::Vector3d& mean_m_s2, double g) {
+  const auto norm_at = [&](const Eigen::Matrix<double, 12, 1>& q) {
+    Eigen::Matrix3d M;
+    for (int i = 0; i < 9; ++i) M(i / 3, i % 3) = q(i);
+    return (M.inverse() * (mean_m_s2 - q.tail<3>())).norm();
+  };
+  Eigen::Matrix<double, 12, 1> q;
+  for (int i = 0; i < 9; ++i) q(i) = a.estimate.M(i / 3, i % 3);
+  q.tail<3>() = a.estimate.bias_si;
+  Eigen::Matrix<double, 12, 1> grad;
+  for (int c = 0; c < 12; ++c) {
+    const double h = 1e-7 * std::max(1.0, std::fabs(q(c)));
+    auto qp = q, qm = q;
+    qp(c) += h;
+    qm(c) -= h;
+    grad(c) = (norm_at(qp) - norm_at(qm)) / (2.0 * h);
+  }
+  return {norm_at(q) - g, std::max(0.0, grad.dot(a.estimate.covariance * grad))};
+}
+
+// Accelerometer fit on the poses with those whose gravity-norm residual is inconsistent
+// with its sigma dropped one at a time, refitting after each (docs/math.md E65). The
+// candidate is the pose least consistent in the fit with all; it is tested by the fit
+// without it (its deleted residual, against its noise, the prediction's variance, that
+// fit's robust extra scatter and the model error), since a bad pose pulls the fit that
+// includes it and smears its error over the others. Throws GeometryError when the first
+// fit fails.
+AccelCalibration fit_consistent_poses(std::vector<StaticInterval>& kept, std::vector<StaticInterval>& dropped,
+                                      const AccelStaticOptions& ao, double pose_p_value) {
+  AccelCalibration a = calibrate_accel_static(kept, ao);
+  const std::size_t least = static_cast<std::size_t>(std::max(9, ao.min_poses));
+  const double model_var = ao.model_error_m_s2 * ao.model_error_m_s2;
+  while (kept.size() > least && pose_p_value > 0) {
+    for (const auto& r : a.residuals)
+      if (!(r.sigma_m_s2 > 0)) return a;  // no noise estimate: nothing to test against
+    const double extra = robust_extra_var(a, model_var);
+    std::size_t worst = 0;
+    double z2_worst = -1.0;
+    for (std::size_t k = 0; k < kept.size(); ++k) {
+      const auto& r = a.residuals[k];
+      const double z2 = r.residual_m_s2 * r.residual_m_s2 / (r.sigma_m_s2 * r.sigma_m_s2 + model_var + extra);
+      if (z2 > z2_worst) {
+        z2_worst = z2;
+        worst = k;
+      }
+    }
+    std::vector<StaticInterval> fewer = kept;
+    fewer.erase(fewer.begin() + static_cast<std::ptrdiff_t>(worst));
+    AccelCalibration b;
+    try {
+      b = calibrate_accel_static(fewer, ao);
+    } catch (const GeometryError&) {
+      break;  // the poses left would not determine the fit: keep the pose
+    }
+    const auto [r, var_pred] = predicted_residual(b, kept[worst].mean_accel_m_s2, ao.gravity_m_s2);
+    const double n = a.residuals[worst].sigma_m_s2;
+    const double z2 = r * r / (n * n + var_pred + model_var + robust_extra_var(b, model_var));
+    if (!(chi2_sf(z2, 1.0) < pose_p_value / static_cast<double>(kept.size()))) break;
+    dropped.push_back(kept[worst]);
+    kept = std::move(fewer);
+    a = std::move(b);
+  }
+  return a;
+}
+
+double reduced_chi2(const AccelCalibration& a) { return a.estimate.check.dof > 0 ? a.estimate.check.chi2 / a.estimate.check.dof : std::nan(""); }
+
+bool overlaps(const StaticInterval& a, const StaticInterval& b) { return a.first < b.first + b.count && b.first < a.first + a.count; }
+
+// PoseAccounting of the chosen multiplier (see the header).
+PoseAccounting account_poses(const io::ImuLog& log, const StaticDetectionOptions& chosen, double loosest,
+                             const std::vector<StaticInterval>& kept, const std::vector<StaticInterval>& inconsistent) {
+  PoseAccounting pa;
+  pa.kept = static_cast<int>(kept.size());
+  for (const auto& s : inconsistent) pa.dropped.push_back({s.t_begin_s, s.t_end_s, "residual inconsistent"});
+  pa.inconsistent = static_cast<int>(inconsistent.size());
+  StaticDetectionOptions runs = chosen;  // every run at least one window long
+  runs.min_static_s = std::min(chosen.window_s, chosen.min_static_s);
+  const StaticDetection all = detect_static_intervals(log, runs);
+  const auto min_count = static_cast<std::size_t>(std::llround(chosen.min_static_s / log.sample_interval_s));
+  for (const auto& s : all.intervals) {
+    if (s.count >= min_count) continue;
+    pa.dropped.push_back({s.t_begin_s, s.t_end_s, "too short"});
+    ++pa.too_short;
+  }
+  if (loosest > chosen.threshold_multiplier) {
+    StaticDetectionOptions lo = chosen;
+    lo.threshold_multiplier = loosest;
+    for (const auto& s : detect_static_intervals(log, lo).intervals) {
+      bool touched = false;
+      for (const auto& r : all.intervals) touched = touched || overlaps(s, r);
+      if (touched) continue;
+      pa.dropped.push_back({s.t_begin_s, s.t_end_s, "not static enough"});
+      ++pa.not_static;
+    }
+  }
+  pa.found = pa.kept + pa.too_short + pa.not_static + pa.inconsistent;
+  return pa;
+}
+
+}  // namespace
+
+std::string PoseAccounting::summary() const {
+  std::ostringstream s;
+  s << "found " << found << ", kept " << kept << ", dropped " << (found - kept) << " (" << too_short << " too short, "
+    << not_static << " not static enough, " << inconsistent << " residual inconsistent)";
+  return s.str();
 }
 
 FieldCalibrationResult field_calibrate(const io::ImuLog& log, const FieldCalibrationOptions& o) {
@@ -423,9 +661,11 @@ FieldCalibrationResult field_calibrate(const io::ImuLog& log, const FieldCalibra
   } else {
     multipliers.push_back(o.statics.threshold_multiplier);
   }
-  double best = std::numeric_limits<double>::infinity();
   std::string last_error;
-  int most_intervals = 0;
+  int most_intervals = 0, best_kept = 0;
+  double best_chi2 = std::numeric_limits<double>::infinity();
+  std::vector<StaticInterval> best_dropped;
+  StaticDetectionOptions chosen = o.statics;
   for (double m : multipliers) {
     StaticDetectionOptions so = o.statics;
     so.threshold_multiplier = m;
@@ -433,27 +673,36 @@ FieldCalibrationResult field_calibrate(const io::ImuLog& log, const FieldCalibra
     MultiplierTrial trial;
     trial.multiplier = m;
     trial.intervals = static_cast<int>(d.intervals.size());
-    trial.rms_norm_error_m_s2 = std::nan("");
+    trial.rms_norm_error_m_s2 = trial.reduced_chi2 = std::nan("");
     most_intervals = std::max(most_intervals, trial.intervals);
     try {
-      AccelCalibration a = calibrate_accel_static(d.intervals, ao);
+      std::vector<StaticInterval> dropped;
+      AccelCalibration a = fit_consistent_poses(d.intervals, dropped, ao, o.pose_p_value);
+      trial.consistent = static_cast<int>(d.intervals.size());
       trial.rms_norm_error_m_s2 = a.rms_norm_error_m_s2;
-      if (a.rms_norm_error_m_s2 < best) {
-        best = a.rms_norm_error_m_s2;
+      trial.reduced_chi2 = reduced_chi2(a);
+      // Most consistent poses; among equals, the reduced chi-square nearest the noise.
+      const double c2 = std::isnan(trial.reduced_chi2) ? std::numeric_limits<double>::max() : trial.reduced_chi2;
+      if (trial.consistent > best_kept || (trial.consistent == best_kept && c2 < best_chi2)) {
+        best_kept = trial.consistent;
+        best_chi2 = c2;
         out.statics = std::move(d);
         out.accel = std::move(a);
+        best_dropped = std::move(dropped);
+        chosen = so;
       }
     } catch (const GeometryError& e) {
       last_error = e.what();
     }
     out.trials.push_back(trial);
   }
-  if (!std::isfinite(best)) {
+  if (best_kept == 0) {
     std::ostringstream msg;
     msg << "field calibration: no threshold gave enough usable static poses (at most " << most_intervals
         << " found, " << std::max(9, ao.min_poses) << " needed): " << last_error;
     throw GeometryError(msg.str());
   }
+  out.poses = account_poses(log, chosen, std::max(10.0, multipliers.back()), out.statics.intervals, best_dropped);
   check_static_intervals(log, out.statics.intervals, o.checks);
   out.gyro = calibrate_gyro_between_poses(log, out.statics.intervals, out.accel, o);
   if (o.joint_refinement) refine_jointly(log, out.statics.intervals, out.accel, out.gyro, o);
@@ -463,7 +712,8 @@ FieldCalibrationResult field_calibrate(const io::ImuLog& log, const FieldCalibra
                                            out.gyro.estimate.bias_si, ao.gravity_m_s2);
   std::ostringstream note;
   note << out.statics.intervals.size() << " static intervals at threshold multiplier " << out.statics.threshold_multiplier
-       << " (searched " << multipliers.size() << " values, kept the best gravity-norm fit)";
+       << " (searched " << multipliers.size()
+       << " values, kept the one with the most poses consistent with the noise); poses " << out.poses.summary();
   out.notes.push_back(note.str());
   for (const auto& n : out.statics.notes) out.notes.push_back(n);
   for (const auto& n : log.notes) out.notes.push_back(n);

@@ -8,6 +8,7 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <random>
 
 #include "coverage.hpp"
 #include "imu_sim.hpp"
@@ -51,6 +52,187 @@ TEST(FieldCalibration, RecoversSimulatedTruthWithinReportedSigma100Seeds) {
   test::expect_coverage(zab, 300, 0.6, 1.5);
   test::expect_coverage(zg, 900, 0.6, 1.5);
   test::expect_coverage(zb, 300, 0.6, 1.5);
+}
+
+// Issue 13 item 6: a low-noise accelerometer (0.003 m/s^2 per sample) whose initial 20 s
+// rest is quieter than its 38 later, hand-held poses: each later hold gets extra white
+// "vibration" noise of 0.3 to 1.6 times the sensor's (seeded), so at the strictest
+// threshold (2 x the rest's variance) only about half the holds count as static. The
+// user gives the rest (init_static_s, imu_tk's protocol), which is where the issue arose.
+sim::ImuPoseSim quiet_rest_session(std::uint64_t seed, sim::ImuPoseSimOptions& o) {
+  o = test::field_truth(39, seed);
+  o.first_hold_s = 20.0;
+  o.accel_noise.arw_rad_rts = 0.0003;
+  auto sim = sim::simulate_imu_poses(o);
+  std::mt19937_64 rng(seed * 7919 + 17);
+  std::normal_distribution<double> n01(0.0, 1.0);
+  std::uniform_real_distribution<double> c(0.3, 1.6);
+  for (std::size_t p = 1; p < sim.hold_first.size(); ++p) {
+    const double s = c(rng) * 0.003;
+    for (std::size_t i = sim.hold_first[p]; i < sim.hold_first[p] + sim.hold_count[p]; ++i)
+      sim.log.accel_m_s2[i] += s * Eigen::Vector3d(n01(rng), n01(rng), n01(rng));
+  }
+  return sim;
+}
+
+TEST(FieldCalibration, ThresholdKeepsTheMostConsistentPosesWhenTheRestIsQuieter) {
+  test::ZBlock za("M_a");
+  double ss_new = 0.0, ss_strict = 0.0, worst_z = 0.0;
+  int lowest_cost_strictest = 0;
+  const int seeds = 10;
+  for (std::uint64_t seed = 1; seed <= seeds; ++seed) {
+    sim::ImuPoseSimOptions o;
+    const auto sim = quiet_rest_session(seed, o);
+    calib::FieldCalibrationOptions fo;
+    fo.accel.gravity_m_s2 = o.gravity_m_s2;
+    fo.statics.init_static_s = o.first_hold_s;
+    const auto r = calib::field_calibrate(sim.log, fo);
+    calib::FieldCalibrationOptions strict = fo;
+    strict.statics.threshold_multiplier = 2.0;
+    const auto rs = calib::field_calibrate(sim.log, strict);
+    // The old rule (lowest rms of |f| - g) and where it would have gone.
+    double best = 1e300, best_m = 0.0;
+    for (const auto& t : r.trials)
+      if (t.rms_norm_error_m_s2 < best) best = t.rms_norm_error_m_s2, best_m = t.multiplier;
+    lowest_cost_strictest += best_m == 2.0;
+    std::printf("seed %d: chosen x%g poses %s; strictest x2 %s; lowest cost at x%g\n", static_cast<int>(seed),
+                r.statics.threshold_multiplier, r.poses.summary().c_str(), rs.poses.summary().c_str(), best_m);
+    EXPECT_GE(r.poses.kept, 37) << "seed " << seed << ": " << r.poses.summary();
+    EXPECT_EQ(r.poses.found, r.poses.kept + r.poses.too_short + r.poses.not_static + r.poses.inconsistent);
+    EXPECT_LT(rs.statics.intervals.size(), 30u) << "the strictest threshold should lose poses in this session";
+    // At the strictest threshold the lost holds are accounted for (too short or not static enough).
+    EXPECT_GE(rs.poses.found, 37) << rs.poses.summary();
+    EXPECT_GT(rs.poses.too_short + rs.poses.not_static, 10) << rs.poses.summary();
+    ss_new += (r.accel.estimate.M - o.M_accel).squaredNorm();
+    ss_strict += (rs.accel.estimate.M - o.M_accel).squaredNorm();
+    for (int i = 0; i < 3; ++i)
+      for (int j = i; j < 3; ++j) {
+        za.add(r.accel.estimate.M(i, j), o.M_accel(i, j), r.accel.estimate.sigma_M(i, j));
+        worst_z = std::max(worst_z, std::fabs(r.accel.estimate.M(i, j) - o.M_accel(i, j)) / r.accel.estimate.sigma_M(i, j));
+      }
+  }
+  std::printf("M_a rms error over %d seeds: chosen %.3g, strictest %.3g; lowest cost at the strictest in %d; worst |z| %.2f\n",
+              seeds, std::sqrt(ss_new / seeds), std::sqrt(ss_strict / seeds), lowest_cost_strictest, worst_z);
+  EXPECT_LT(ss_new, ss_strict);
+  EXPECT_LT(worst_z, 3.5);  // within its reported 3 sigma (60 entries: one beyond 3.5 has p 0.03)
+  test::expect_coverage(za, 6 * seeds, 0.5, 1.8);
+}
+
+// A pose that leans (its accelerometer reads 0.3 % high, 20 times its noise) is dropped as
+// residual inconsistent, and the estimate is better without it; with pose_p_value 0 it is kept.
+TEST(FieldCalibration, APoseInconsistentWithTheNoiseIsDroppedAndReported) {
+  for (int poses : {20, 39}) {
+    const auto o = test::field_truth(poses, 8);
+    auto sim = sim::simulate_imu_poses(o);
+    const std::size_t bad = 7;
+    for (std::size_t i = sim.hold_first[bad]; i < sim.hold_first[bad] + sim.hold_count[bad]; ++i)
+      sim.log.accel_m_s2[i] = o.b_accel_m_s2 + 1.003 * (sim.log.accel_m_s2[i] - o.b_accel_m_s2);
+    calib::FieldCalibrationOptions fo;
+    fo.accel.gravity_m_s2 = o.gravity_m_s2;
+    const auto r = calib::field_calibrate(sim.log, fo);
+    fo.pose_p_value = 0.0;
+    const auto keep_all = calib::field_calibrate(sim.log, fo);
+    std::printf("%d poses, one leaning: %s; M_a error %.3g (all kept: %.3g)\n", poses, r.poses.summary().c_str(),
+                (r.accel.estimate.M - o.M_accel).norm(), (keep_all.accel.estimate.M - o.M_accel).norm());
+    EXPECT_EQ(r.poses.inconsistent, 1) << r.poses.summary();
+    EXPECT_EQ(r.poses.kept, poses - 1);
+    ASSERT_EQ(r.poses.dropped.size(), 1u);
+    EXPECT_EQ(r.poses.dropped[0].reason, "residual inconsistent");
+    EXPECT_GE(r.poses.dropped[0].t_begin_s, sim.log.t_s[sim.hold_first[bad]] - 0.5);
+    EXPECT_LE(r.poses.dropped[0].t_end_s, sim.log.t_s[sim.hold_first[bad] + sim.hold_count[bad] - 1] + 0.5);
+    EXPECT_EQ(keep_all.poses.inconsistent, 0);
+    EXPECT_TRUE(keep_all.accel.estimate.check.suspect);
+    EXPECT_FALSE(r.accel.estimate.check.suspect) << r.accel.estimate.check.summary;
+    EXPECT_LT((r.accel.estimate.M - o.M_accel).norm(), (keep_all.accel.estimate.M - o.M_accel).norm());
+  }
+}
+
+// Issue 13 item 6, gyro bias drift: 39 poses over 117 s with a T265-like gyro (1.4e-3
+// rad/s per sample at 100 Hz, so 1e-4 rad/s per 2 s pose mean) whose bias random-walks
+// (K = 5e-5 rad/s/sqrt(s) per axis, seeded: about 5e-4 rad/s over the session). The truth
+// is known per sample. The reported bias sigma is that of the bias at a time of the
+// session (docs/math.md E66), so z^2 = mean over the samples of (b(t) - b_hat)^2 / sigma^2.
+struct DriftSession {
+  sim::ImuPoseSimOptions o;
+  sim::ImuPoseSim sim;
+  std::vector<Eigen::Vector3d> bias;  // true bias per sample
+};
+DriftSession drift_session(std::uint64_t seed, double rrw_rad_s_rts) {
+  DriftSession d;
+  d.o = test::field_truth(39, seed);
+  d.o.gyro_noise.arw_rad_rts = 1.4e-4;
+  d.sim = sim::simulate_imu_poses(d.o);
+  std::mt19937_64 rng(seed * 104729 + 5);
+  std::normal_distribution<double> n01(0.0, 1.0);
+  Eigen::Vector3d w = Eigen::Vector3d::Zero();
+  const double step = rrw_rad_s_rts * std::sqrt(d.sim.log.sample_interval_s);
+  for (auto& g : d.sim.log.gyro_rad_s) {
+    g += w;
+    d.bias.push_back(d.o.gyro.b_rad_s + w);
+    w += step * Eigen::Vector3d(n01(rng), n01(rng), n01(rng));
+  }
+  return d;
+}
+
+TEST(FieldCalibration, GyroBiasDriftIsInItsSigmaAndFlagged) {
+  const int seeds = 30;
+  double z2 = 0.0, z2_white = 0.0, spread = 0.0;
+  int flagged = 0, modelled = 0, n = 0;
+  test::ZBlock zg("M_g drift");  // the gyro's M keeps its coverage under drift (moves use the local bias)
+  for (std::uint64_t seed = 1; seed <= seeds; ++seed) {
+    const auto d = drift_session(seed, 5e-5);
+    calib::FieldCalibrationOptions fo;
+    fo.accel.gravity_m_s2 = d.o.gravity_m_s2;
+    const auto r = calib::field_calibrate(d.sim.log, fo);
+    for (int a = 0; a < 3; ++a) {
+      double ss = 0.0;
+      for (const auto& b : d.bias) ss += std::pow(b(a) - r.gyro.estimate.bias_si(a), 2);
+      ss /= static_cast<double>(d.bias.size());
+      z2 += ss / std::pow(r.gyro.estimate.sigma_bias_si(a), 2);
+      z2_white += ss / r.gyro.bias_var_rad2_s2(a);
+      ++n;
+    }
+    zg.add(r.gyro.estimate.M, d.o.gyro.M, r.gyro.estimate.sigma_M);
+    spread += r.gyro.bias_spread_rad_s.mean() / seeds;
+    flagged += r.gyro.bias_check.suspect && r.gyro.estimate.check.suspect;
+    modelled += r.gyro.drift_modelled;
+    if (seed == 1) std::printf("drift seed 1: %s\n", r.gyro.estimate.check.summary.c_str());
+  }
+  std::printf("bias drift, %d seeds: error/sigma rms %.3f (white-noise sigma alone %.3g), interval means spread %.3g rad/s, "
+              "drift modelled %d, flagged %d\n",
+              seeds, std::sqrt(z2 / n), std::sqrt(z2_white / n), spread, modelled, flagged);
+  EXPECT_GT(std::sqrt(z2 / n), 0.7);
+  EXPECT_LT(std::sqrt(z2 / n), 1.3);
+  EXPECT_GT(std::sqrt(z2_white / n), 3.0) << "the session should drift well beyond the white noise";
+  EXPECT_GE(flagged, seeds - 1);
+  test::expect_coverage(zg, 9 * seeds, 0.6, 1.5);
+  // The same drift accepted as bias model error (1 sigma about the mean: the spread / 3) passes.
+  const auto d = drift_session(1, 5e-5);
+  calib::FieldCalibrationOptions fo;
+  fo.accel.gravity_m_s2 = d.o.gravity_m_s2;
+  fo.bias_model_error_rad_s = 3e-4;
+  EXPECT_FALSE(calib::field_calibrate(d.sim.log, fo).gyro.bias_check.suspect);
+}
+
+TEST(FieldCalibration, NoDriftSessionPassesTheBiasCheckAtItsNominalRate) {
+  const int seeds = 30;
+  double z2 = 0.0;
+  int suspect = 0, modelled = 0, n = 0;
+  for (std::uint64_t seed = 1; seed <= seeds; ++seed) {
+    const auto d = drift_session(seed, 0.0);
+    calib::FieldCalibrationOptions fo;
+    fo.accel.gravity_m_s2 = d.o.gravity_m_s2;
+    const auto r = calib::field_calibrate(d.sim.log, fo);
+    for (int a = 0; a < 3; ++a, ++n) z2 += std::pow((r.gyro.estimate.bias_si(a) - d.o.gyro.b_rad_s(a)) / r.gyro.estimate.sigma_bias_si(a), 2);
+    suspect += r.gyro.estimate.check.suspect;
+    modelled += r.gyro.drift_modelled;
+  }
+  std::printf("no drift, %d seeds: bias error/sigma rms %.3f, drift modelled %d, suspect %d\n", seeds, std::sqrt(z2 / n),
+              modelled, suspect);
+  EXPECT_GT(std::sqrt(z2 / n), 0.7);
+  EXPECT_LT(std::sqrt(z2 / n), 1.3);
+  EXPECT_LE(suspect, 2);   // about 4 in 1000 expected (move check and three bias axes at p 1e-3)
+  EXPECT_LE(modelled, 8);  // 1 - 0.95^3 = 14 % of seeds expected (p 0.05 per axis): 4 of 30
 }
 
 TEST(FieldCalibration, NoWorseThanImuTkOnTheT265Log) {
