@@ -29,8 +29,10 @@ int run_report(const ReportFlags& f) {
     return io::read_json_file(path);
   };
   if (!f.calibration.empty()) {
-    const io::Json j = add_input("calibration", f.calibration);
-    data.calibration = report::calibration_section(io::imu_calibration_from_json(j, f.calibration));
+    data.inputs.push_back({"calibration", f.calibration, io::sha256_file_hex(f.calibration)});
+    const std::string text = io::read_file(f.calibration);
+    const io::Json j = io::parse_json(text, f.calibration);
+    data.calibration = report::calibration_section(io::imu_calibration_from_json(j, f.calibration, text));
     // Version 3 keeps the gyro's segments in its block; versions 1 and 2 at the top.
     const bool v3 = j.contains("gyro") && j["gyro"].is_object();
     if (v3 || !j.contains("accelerometer")) report::add_segment_residuals_from_json(*data.calibration, v3 ? j["gyro"] : j, f.calibration);

@@ -1,11 +1,14 @@
 #include "imualign/io/calibration_file.hpp"
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <utility>
 
 #include "imualign/core/errors.hpp"
 #include "imualign/core/units.hpp"
+#include "imualign/io/atomic_file.hpp"
 #include "imualign/io/model_json.hpp"
 #include "imualign/version.hpp"
 
@@ -152,10 +155,286 @@ const char* model_text(SensorKind k) {
                     : "a_measured = M * f + b;  f = A * (a_measured - b),  A = M^-1";
 }
 
+
+// ---- the keys a calibration file may hold (issue 12: a file means one thing) -----------
+// Every object of every version has an explicit list of keys: the reader's own keys and the
+// extras that some writer emits (io/calibration_file.cpp, apps/imualign/calibrate_output.cpp,
+// docs/format_calibration.md). Any other key is refused with its path, its place in the file
+// and the keys its object takes, so that a misspelt "bais_dps" cannot leave a default behind
+// (docs/decisions.md).
+
+struct Keys {
+  enum class Kind { kValue, kObject, kArrayOfObjects, kObjectOfObjects };
+  Kind kind = Kind::kValue;        // kValue: not looked into (numbers, strings, arrays of numbers)
+  std::vector<std::string> names;  // the keys taken (of the object, or of each element)
+  std::vector<Keys> shapes;        // the shape of the value of each key
+  std::string refusal;             // non-empty: a known key, refused with this message
+};
+using Entry = std::pair<std::string, Keys>;
+
+Keys value() { return {}; }
+Keys refused(std::string why) {
+  Keys k;
+  k.refusal = std::move(why);
+  return k;
+}
+Keys shape(Keys::Kind kind, const std::vector<Entry>& entries) {
+  Keys k;
+  k.kind = kind;
+  for (const auto& [name, sub] : entries) {
+    k.names.push_back(name);
+    k.shapes.push_back(sub);
+  }
+  return k;
+}
+Keys object(const std::vector<Entry>& e) { return shape(Keys::Kind::kObject, e); }
+Keys array_of(const std::vector<Entry>& e) { return shape(Keys::Kind::kArrayOfObjects, e); }
+Keys values(const std::vector<std::string>& names) {
+  std::vector<Entry> e;
+  for (const auto& n : names) e.push_back({n, value()});
+  return object(e);
+}
+void add(Keys& k, const std::vector<Entry>& entries) {
+  for (const auto& [name, sub] : entries) {
+    k.names.push_back(name);
+    k.shapes.push_back(sub);
+  }
+}
+
+const char* const kTemperatureReserved =
+    "is reserved for temperature terms (bias and scale against temperature, issue 15), which this build does not read "
+    "yet; remove the key or use a build that supports it";
+
+Keys decomposition_keys(bool with_R) {
+  Keys k = object({{"scale", value()},
+                   {"scale_error_ppm", value()},
+                   {"axis_to_axis_deg", values({"xy", "xz", "yz"})},
+                   {"axis_to_frame_deg", values({"x", "y", "z"})},
+                   {"rotation_vector_deg", value()}});
+  if (with_R) add(k, {{"R_ortho_global", value()}});
+  add(k, {{"phi_deg", value()}});
+  return k;
+}
+
+Keys residual_check_keys() { return values({"tested", "chi2", "dof", "p_value", "suspect", "summary"}); }
+
+Keys provenance_keys() {
+  return object({{"method", value()}, {"tool_version", value()}, {"inputs", array_of({{"role", value()}, {"path", value()}, {"sha256", value()}})}});
+}
+
+// The gyro extras of the rate-table methods (calibrate_output.cpp rate_table_extras; the top
+// level of versions 1 and 2) and of the angle and rigid methods (angle_rigid_extras).
+std::vector<Entry> gyro_method_extras(int version) {
+  std::vector<Entry> e = {
+      {"chi2", value()},
+      {"dof", value()},
+      {"chi2_p_value", value()},
+      {"noise", values({"model", "arw_deg_rthr", "floor_deg_h", "q_rad2", "r_rad2_s3"})},
+      {"time_offset_s", value()},
+      {"schedule_offset_mode", value()},
+      {"schedule_offset_s", value()},
+      {"sigma_schedule_offset_s", value()},
+      {"schedule_offset_applied_s", value()},
+      {"outliers", values({"total", "threshold_sigma"})},
+      {"segments", array_of({{"step", value()},
+                             {"label", value()},
+                             {"t_begin_s", value()},
+                             {"t_end_s", value()},
+                             {"samples", value()},
+                             {"outliers", value()},
+                             {"used", value()},
+                             {"omega_global_dps", value()},
+                             {"mean_measured_dps", value()},
+                             {"residual_dps", value()},
+                             {"sigma_dps", value()}})},
+      {"rotations", array_of({{"label", value()},
+                              {"t_begin_s", value()},
+                              {"t_end_s", value()},
+                              {"reference_deg", value()},
+                              {"integrated_deg", value()},
+                              {"residual_deg", value()},
+                              {"sigma_deg", value()},
+                              {"noncommutativity_deg", value()},
+                              {"quadrature_bound_deg", value()},
+                              {"edge_bound_deg", value()}})},
+      {"max_noncommutativity_deg", value()},
+      {"rotation_vector_deg", value()},
+      {"rotation_covariance_deg2", value()}};
+  if (version >= 3) {
+    // Version 3 only: the angle/rigid static noise and sigma of the rotation (version 1 had
+    // sigma.rotation_deg), and the field calibration's gyro (field_extras).
+    const std::vector<Entry> v3 = {{"static_noise", values({"samples", "arw_deg_rthr"})},
+                                   {"sigma_rotation_deg", value()},
+                                   {"imu_tk_T", value()},
+                                   {"imu_tk_K", value()},
+                                   {"moves", value()},
+                                   {"residual_rms", value()}};
+    e.insert(e.end(), v3.begin(), v3.end());
+  }
+  return e;
+}
+
+// The accelerometer extras (calibrate_output.cpp accel_extras).
+std::vector<Entry> accel_method_extras() {
+  return {{"imu_tk_T", value()},
+          {"imu_tk_K", value()},
+          {"chi2", value()},
+          {"dof", value()},
+          {"rms_norm_error_m_s2", value()},
+          {"poses", array_of({{"label", value()},
+                              {"t_begin_s", value()},
+                              {"t_end_s", value()},
+                              {"residual_m_s2", value()},
+                              {"sigma_m_s2", value()}})}};
+}
+
+// A version-3 sensor block (triad_estimate_to_json and the method's extras).
+Keys block_keys(SensorKind kind) {
+  const std::string bk = bias_key(kind), ck = covariance_key(kind);
+  Keys k = object({{"sensor", value()},
+                   {"model", value()},
+                   {"method", value()},
+                   {"units", values({"M", "A", bk, ck, "angles"})},
+                   {"M", value()},
+                   {"A", value()},
+                   {bk, value()},
+                   {"sigma", values({"M", "A", bk})},
+                   {ck, value()},
+                   {"decomposition", decomposition_keys(true)},
+                   {"sigma_decomposition", decomposition_keys(false)},
+                   {"condition_number", value()},
+                   {"residual_check", residual_check_keys()},
+                   {"suspect", value()},
+                   {"notes", value()},
+                   {"provenance", provenance_keys()}});
+  add(k, is_gyro(kind) ? gyro_method_extras(3) : accel_method_extras());
+  add(k, {{"temperature", refused(kTemperatureReserved)}});
+  if (is_gyro(kind)) {
+    add(k, {{"bias_m_s2", refused("a gyro bias is in deg/s: bias_dps")}});
+  } else {
+    add(k, {{"bias_dps", refused("an accelerometer bias is in m/s^2: bias_m_s2")}});
+  }
+  return k;
+}
+
+// The whole file of a version.
+Keys file_keys(int version) {
+  if (version >= 3) {
+    return object({{"format", value()},
+                   {"version", value()},
+                   {"created_by", value()},
+                   {"frame", value()},
+                   {"suspect", value()},
+                   {"gyro", block_keys(SensorKind::kGyro)},
+                   {"accelerometer", block_keys(SensorKind::kAccelerometer)},
+                   {"gyro_g_sensitivity", object({{"model", value()},
+                                                  {"units", values({"K_ga_rad_s_per_m_s2", "covariance_K_ga"})},
+                                                  {"K_ga_rad_s_per_m_s2", value()},
+                                                  {"sigma_K_ga_rad_s_per_m_s2", value()},
+                                                  {"covariance_K_ga", value()},
+                                                  {"provenance", provenance_keys()},
+                                                  {"temperature", refused(kTemperatureReserved)}})},
+                   // field_extras: the session's own results.
+                   {"gravity_m_s2", value()},
+                   {"static_intervals", array_of({{"t_begin_s", value()}, {"t_end_s", value()}, {"samples", value()}})},
+                   {"metrics", values({"rms_norm_error_m_s2", "rms_direction_error_deg", "max_direction_error_deg"})},
+                   {"session_notes", value()},
+                   {"temperature", refused(kTemperatureReserved)},
+                   {"accel", refused("version 3 names this block \"accelerometer\"")}});
+  }
+  // Versions 1 and 2: the gyro's keys at the top level (docs/formats.md, "Version 1").
+  Keys k = object({{"format", value()},
+                   {"version", value()},
+                   {"created_by", value()},
+                   {"sensor", value()},
+                   {"method", value()},
+                   {"model", value()},
+                   {"units", values({"M", "A", "bias", "angles", "rates"})},
+                   {"M", value()},
+                   {"A", value()},
+                   {"bias_dps", value()},
+                   {"sigma", values({"M", "A", "bias_dps", "rotation_deg"})},
+                   {"decomposition", decomposition_keys(true)},
+                   {"sigma_decomposition", decomposition_keys(false)},
+                   {"condition_number", value()},
+                   {"suspect", value()},
+                   {"residual_check", residual_check_keys()},
+                   {"notes", value()},
+                   {"inputs", shape(Keys::Kind::kObjectOfObjects, {{"path", value()}, {"sha256", value()}})}});
+  add(k, gyro_method_extras(version));
+  if (version == 2) {
+    add(k, {{"accel", object({{"model", value()},
+                              {"M", value()},
+                              {"A", value()},
+                              {"bias_m_s2", value()},
+                              {"decomposition", decomposition_keys(true)}})}});
+  }
+  add(k, {{"temperature", refused(kTemperatureReserved)}});
+  return k;
+}
+
 void refuse_temperature(const JsonFields& f) {
-  if (f.has("temperature")) {
-    f.fail("temperature", "is reserved for temperature terms (bias and scale against temperature, issue 15), which this "
-                          "build does not read yet; remove the key or use a build that supports it");
+  if (f.has("temperature")) f.fail("temperature", kTemperatureReserved);
+}
+
+[[noreturn]] void key_error(const std::string& file, std::string_view text, const std::string& path, const std::string& what) {
+  const auto [line, column] = text.empty() ? std::pair<std::size_t, std::size_t>{0, 0} : json_key_location(text, path);
+  throw InputError(file, line, column, path + ": " + what);
+}
+
+void check_keys(const Json& object, const Keys& keys, const std::string& file, const std::string& where,
+                std::string_view text);
+
+void check_value(const Json& v, const Keys& keys, const std::string& file, const std::string& path, std::string_view text) {
+  switch (keys.kind) {
+    case Keys::Kind::kValue:
+      return;
+    case Keys::Kind::kObject:
+      if (v.is_object()) check_keys(v, keys, file, path, text);
+      return;
+    case Keys::Kind::kArrayOfObjects:
+      if (!v.is_array()) return;
+      for (std::size_t i = 0; i < v.size(); ++i) {
+        if (v[i].is_object()) check_keys(v[i], keys, file, path + "[" + std::to_string(i) + "]", text);
+      }
+      return;
+    case Keys::Kind::kObjectOfObjects:
+      if (!v.is_object()) return;
+      for (auto it = v.begin(); it != v.end(); ++it) {
+        if (it.value().is_object()) check_keys(it.value(), keys, file, path + "." + it.key(), text);
+      }
+      return;
+  }
+}
+
+// Refuses the first key (in file order, depth first) that `keys` does not take. The type of
+// each value is left to the reader. (Wrong-typed values that hold objects are not looked into.)
+void check_keys(const Json& object, const Keys& keys, const std::string& file, const std::string& where,
+                std::string_view text) {
+  for (auto it = object.begin(); it != object.end(); ++it) {
+    const std::string path = where.empty() ? it.key() : where + "." + it.key();
+    const auto found = std::find(keys.names.begin(), keys.names.end(), it.key());
+    if (found == keys.names.end()) {
+      std::string list;
+      for (std::size_t i = 0; i < keys.names.size(); ++i) {
+        if (keys.shapes[i].refusal.empty()) list += (list.empty() ? "" : ", ") + keys.names[i];
+      }
+      key_error(file, text, path, "unknown key; " + (where.empty() ? std::string("the top level") : where) + " takes " + list);
+    }
+    const Keys& sub = keys.shapes[static_cast<std::size_t>(found - keys.names.begin())];
+    if (!sub.refusal.empty()) key_error(file, text, path, sub.refusal);
+    check_value(it.value(), sub, file, path, text);
+  }
+}
+
+// The writers' side of the same lists: a key (an extra) that the reader would refuse is a
+// programming error, caught when the file is made rather than when it is read.
+void refuse_unreadable(const Json& j, const Keys& keys, const std::string& where) {
+  try {
+    check_keys(j, keys, "", where, {});
+  } catch (const InputError& e) {
+    throw std::logic_error(std::string("a calibration writer emits a key that the reader refuses (add it to the reader's "
+                                       "lists in io/calibration_file.cpp and to docs/format_calibration.md): ") + e.what());
   }
 }
 
@@ -228,6 +507,7 @@ Json triad_estimate_to_json(const TriadEstimate& e, const Json& extras) {
     if (j.contains(k) || k == "temperature") throw std::logic_error("calibration extras redefine the key '" + k + "'");
     j[k] = v;
   }
+  refuse_unreadable(j, block_keys(e.kind), sensor_kind_name(e.kind));
   return j;
 }
 
@@ -235,6 +515,7 @@ TriadEstimate triad_estimate_from_json(const Json& block, const std::string& fil
                                        SensorKind kind) {
   if (!block.is_object()) throw InputError(file, 0, 0, where + ": expected an object");
   const JsonFields f(block, file, where);
+  check_keys(block, block_keys(kind), file, where, {});
   refuse_temperature(f);
   const std::string sensor = f.string_or("sensor", sensor_kind_name(kind));
   if (sensor != sensor_kind_name(kind)) {
@@ -292,6 +573,7 @@ Json imu_calibration_to_json(const ImuCalibration& c, const CalibrationExtras& e
     if (j.contains(k) || k == "temperature") throw std::logic_error("calibration extras redefine the key '" + k + "'");
     j[k] = v;
   }
+  refuse_unreadable(j, file_keys(kCalibrationFormatVersion), "");
   return j;
 }
 
@@ -299,9 +581,10 @@ int calibration_file_version(const Json& j, const std::string& file) {
   return check_format(j, file, kFormat, kCalibrationFormatVersion);
 }
 
-ImuCalibration imu_calibration_from_json(const Json& j, const std::string& file) {
+ImuCalibration imu_calibration_from_json(const Json& j, const std::string& file, std::string_view text) {
   const int version = calibration_file_version(j, file);
   const JsonFields f(j, file, "");
+  check_keys(j, file_keys(version), file, "", text);
   ImuCalibration c;
   if (version < 3) {
     c.gyro = gyro_from_v1(j, file, version);
@@ -345,11 +628,12 @@ ImuCalibration imu_calibration_from_json(const Json& j, const std::string& file)
 }
 
 ImuCalibration read_imu_calibration(const std::string& path) {
-  return imu_calibration_from_json(read_json_file(path), path);
+  const std::string text = read_file(path);
+  return imu_calibration_from_json(parse_json(text, path), path, text);
 }
 
-CalibrationFile calibration_from_json(const Json& j, const std::string& path) {
-  const ImuCalibration imu = imu_calibration_from_json(j, path);
+CalibrationFile calibration_from_json(const Json& j, const std::string& path, std::string_view text) {
+  const ImuCalibration imu = imu_calibration_from_json(j, path, text);
   CalibrationFile c;
   c.version = calibration_file_version(j, path);
   if (!imu.gyro) {
@@ -361,7 +645,10 @@ CalibrationFile calibration_from_json(const Json& j, const std::string& path) {
   return c;
 }
 
-CalibrationFile read_calibration_file(const std::string& path) { return calibration_from_json(read_json_file(path), path); }
+CalibrationFile read_calibration_file(const std::string& path) {
+  const std::string text = read_file(path);
+  return calibration_from_json(parse_json(text, path), path, text);
+}
 
 ImuCalibration imu_calibration_from_models(const CalibrationFile& c) {
   ImuCalibration imu;

@@ -18,7 +18,9 @@ namespace {
 // Walks JSON text that nlohmann has already accepted and refuses a key that appears twice
 // in one object (nlohmann keeps one of them silently). Iterative, so deep nesting cannot
 // overflow the stack; keys are compared after decoding escapes ("a" equals "\u0061").
-void refuse_duplicate_keys(std::string_view text, const std::string& file) {
+// With `find`, stops at the key whose path is *find and stores its line and column in *at.
+void refuse_duplicate_keys(std::string_view text, const std::string& file, const std::string* find = nullptr,
+                           std::pair<std::size_t, std::size_t>* at = nullptr) {
   struct Frame {
     bool object = false;
     std::string component;  // how the parent names this value ("steps", "[2]")
@@ -66,6 +68,10 @@ void refuse_duplicate_keys(std::string_view text, const std::string& file) {
                            "duplicate key '" + path(key) + "' (first at line " + std::to_string(it->second.first) +
                                ", column " + std::to_string(it->second.second) +
                                "): a key may appear only once in an object");
+        }
+        if (find != nullptr && path(key) == *find) {
+          *at = {start_line, start_column};
+          return;
         }
         top.key = std::move(key);
         expect_key = false;
@@ -130,6 +136,16 @@ Json parse_json(std::string_view text, const std::string& file) {
 }
 
 Json read_json_file(const std::string& path) { return parse_json(read_file(path), path); }
+
+std::pair<std::size_t, std::size_t> json_key_location(std::string_view text, const std::string& path) {
+  std::pair<std::size_t, std::size_t> at{0, 0};
+  try {
+    refuse_duplicate_keys(text, "", &path, &at);
+  } catch (const std::exception&) {
+    // Text that parse_json refuses has no key locations to give.
+  }
+  return at;
+}
 
 JsonFields::JsonFields(const Json& object, std::string file, std::string where)
     : object_(object), file_(std::move(file)), where_(std::move(where)) {

@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 
 #include "imualign/core/units.hpp"
+#include "imualign/io/atomic_file.hpp"
 #include "imualign/io/calibration_file.hpp"
 
 namespace imualign::io {
@@ -44,13 +45,14 @@ TriadModel read_model(const Json& j, const std::string& file) {
 }
 
 TriadModel read_model_file(const std::string& path) {
-  const Json j = read_json_file(path);
+  const std::string text = read_file(path);
+  const Json j = parse_json(text, path);
   const JsonFields f(j, path, "");
   const std::string format = f.string_or("format", "");
   if (format == "imualign-calibration") {
     check_format(j, path, format, kModelCalibrationMaxVersion);
     // Any version (1-3): the gyro estimate of the file, as apply reads it.
-    const ImuCalibration cal = imu_calibration_from_json(j, path);
+    const ImuCalibration cal = imu_calibration_from_json(j, path, text);
     if (!cal.gyro) f.fail("gyro", "missing: this calibration has no gyro estimate to use as a gyro model");
     TriadModel m;
     m.M = cal.gyro->M;

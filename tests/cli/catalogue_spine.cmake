@@ -49,7 +49,7 @@ spine_apply(accel_overflow spine_cal_half.json spine_log_accel_overflow.csv 1
   "spine_log_accel_overflow.csv:3:10: column 'accel_y_m_s2': the correction of this row overflows")
 # the reserved temperature key
 spine_apply(temperature_reserved spine_cal_temperature.json spine_log_gyro.csv 1
-  "spine_cal_temperature.json: temperature: is reserved for temperature terms")
+  "spine_cal_temperature.json:1:160: temperature: is reserved for temperature terms")
 
 # combine
 imualign_cli_test(NAME catalogue.spine_combine ARGS combine --gyro ${sp}/spine_cal_gyro.json --accel ${sp}/spine_cal_accel.json

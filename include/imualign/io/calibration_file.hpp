@@ -12,7 +12,8 @@
 // M row-major then bias, SI), decomposition, sigma_decomposition (deg and ppm),
 // condition_number, residual_check, suspect, notes, provenance {method, tool_version,
 // inputs [{role, path, sha256}]}, and the method's own extras (segments, rotations,
-// poses ...) as further keys. The key "temperature" is reserved for temperature terms
+// poses ...) as further keys, each from an explicit list per block: any other key, at any
+// level of any version, is refused (docs/format_calibration.md, "Keys"). The key "temperature" is reserved for temperature terms
 // (issue 15) and refused for now.
 // Versions 1 and 2 (a gyro file, version 2 with an optional "accel" block with M and
 // bias_m_s2) are still read into an ImuCalibration; their sigmas become the diagonal of
@@ -20,6 +21,7 @@
 // This module depends only on core: a method's extras arrive as an already-built Json.
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "imualign/core/estimate.hpp"
@@ -41,10 +43,13 @@ struct CalibrationExtras {
 };
 
 Json imu_calibration_to_json(const ImuCalibration& c, const CalibrationExtras& extras = {});
-// Reads versions 1 to 3; checks the format, the version, that every A present is the
-// inverse of its M, that covariances are finite and symmetric, and that the frames and
-// blocks make sense. Errors are InputError with file and JSON path.
-ImuCalibration imu_calibration_from_json(const Json& j, const std::string& file);
+// Reads versions 1 to 3; checks the format, the version, that every key is one the version
+// takes (a misspelt or unknown key is refused, naming the keys its object takes; the method
+// extras that the writers emit are listed per block), that every A present is the inverse
+// of its M, that covariances are finite and symmetric, and that the frames and blocks make
+// sense. Errors are InputError with file and JSON path; with the file's `text`, an unknown
+// key's error also gives its line and column.
+ImuCalibration imu_calibration_from_json(const Json& j, const std::string& file, std::string_view text = {});
 ImuCalibration read_imu_calibration(const std::string& path);
 // The file version of a parsed calibration JSON (1..3), checked.
 int calibration_file_version(const Json& j, const std::string& file);
@@ -71,7 +76,7 @@ struct CalibrationFile {
 
 // The gyro model and accelerometer model of any version; refuses a file with no gyro block.
 CalibrationFile read_calibration_file(const std::string& path);
-CalibrationFile calibration_from_json(const Json& j, const std::string& file);
+CalibrationFile calibration_from_json(const Json& j, const std::string& file, std::string_view text = {});
 
 // A current-version file for a model built elsewhere (Python, other tools): no
 // covariance, method as given, provenance "external".

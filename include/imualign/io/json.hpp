@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 namespace imualign::io {
@@ -17,6 +18,10 @@ using Json = nlohmann::ordered_json;
 // in one object is refused with its line, column and path ("steps[2].rate_dps").
 Json parse_json(std::string_view text, const std::string& file);
 Json read_json_file(const std::string& path);
+// Line and column (1-based) of the key at `path` ("gyro.segments[2].label", as JsonFields
+// names paths) in JSON text; {0, 0} when the text has no such key. For messages about a key
+// found in the parsed JSON (an unknown key) that should point into the file.
+std::pair<std::size_t, std::size_t> json_key_location(std::string_view text, const std::string& path);
 
 // Field access with clear errors. `where` is the JSON path of `object` for messages.
 class JsonFields {
