@@ -80,3 +80,29 @@ foreach(c v1_top v1_nested v1_segment v2_top v2_accel v2_nested v3_top v3_gyro v
   imualign_cli_test(NAME catalogue.calfile_fixed_${c} ARGS export --calibration ${fixed} --format c-header
     --out calfile_fixed_${c}.h MUST_EXIST calfile_fixed_${c}.h)
 endforeach()
+
+# Every method's file is read back strictly (the reader takes every key its writer emits;
+# the writer also refuses to emit a key the reader would refuse). Files that other tests
+# make and nothing reads: the rate-table methods (with --out), the time-axis offsets and
+# outliers, angle (units), field (units, ../shared/data). Angle and rigid are read back in
+# test_angle_rigid_cli.cpp, Ferraris by combine (catalogue_spine.cmake), field on the T265
+# in test_field_apply_t265.cpp, calibrate-accel --log and field-calibrate --log in
+# test_calfile_methods.cpp, least squares by apply (calibrate_apply.cmake).
+set(calfile_six ${IMUALIGN_SOURCE}/examples/schedules/six_position_100dps.json)
+foreach(method single-axis opposite-pairs least-squares)
+  imualign_cli_test(NAME calfile.write_${method} DEPENDS simulate.default
+    ARGS calibrate --log sim_default.csv --schedule ${calfile_six} --method ${method} --out calfile_${method}.json
+    MUST_EXIST calfile_${method}.json)
+  imualign_cli_test(NAME calfile.read_${method} DEPENDS calfile.write_${method}
+    ARGS report --calibration calfile_${method}.json --out calfile_${method}.html MUST_EXIST calfile_${method}.html)
+endforeach()
+imualign_cli_test(NAME calfile.read_timeaxis_late DEPENDS timeaxis.late_auto
+  ARGS export --calibration timeaxis_late_cal.json --format c-header --out calfile_timeaxis_late.h MUST_EXIST calfile_timeaxis_late.h)
+imualign_cli_test(NAME calfile.read_timeaxis_glitch DEPENDS timeaxis.glitch
+  ARGS export --calibration timeaxis_glitch_cal.json --format c-header --out calfile_timeaxis_glitch.h MUST_EXIST calfile_timeaxis_glitch.h)
+imualign_cli_test(NAME calfile.read_angle DEPENDS units.angle_right_unit
+  ARGS report --calibration units_turns_ok.json --out calfile_angle.html MUST_EXIST calfile_angle.html)
+if(EXISTS ${IMUALIGN_SHARED_DATA}/imu_tk_t265/t265_gyr.mat AND EXISTS ${IMUALIGN_SHARED_DATA}/imu_tk_t265/t265_acc.mat)
+  imualign_cli_test(NAME calfile.read_field_allowed DEPENDS units.field_allowed
+    ARGS report --calibration units_field_allowed.json --out calfile_field.html MUST_EXIST calfile_field.html)
+endif()
