@@ -155,7 +155,6 @@ const char* model_text(SensorKind k) {
                     : "a_measured = M * f + b;  f = A * (a_measured - b),  A = M^-1";
 }
 
-
 // ---- the keys a calibration file may hold (issue 12: a file means one thing) -----------
 // Every object of every version has an explicit list of keys: the reader's own keys and the
 // extras that some writer emits (io/calibration_file.cpp, apps/imualign/calibrate_output.cpp,
@@ -178,13 +177,16 @@ Keys refused(std::string why) {
   k.refusal = std::move(why);
   return k;
 }
-Keys shape(Keys::Kind kind, const std::vector<Entry>& entries) {
-  Keys k;
-  k.kind = kind;
+void add(Keys& k, const std::vector<Entry>& entries) {
   for (const auto& [name, sub] : entries) {
     k.names.push_back(name);
     k.shapes.push_back(sub);
   }
+}
+Keys shape(Keys::Kind kind, const std::vector<Entry>& entries) {
+  Keys k;
+  k.kind = kind;
+  add(k, entries);
   return k;
 }
 Keys object(const std::vector<Entry>& e) { return shape(Keys::Kind::kObject, e); }
@@ -193,12 +195,6 @@ Keys values(const std::vector<std::string>& names) {
   std::vector<Entry> e;
   for (const auto& n : names) e.push_back({n, value()});
   return object(e);
-}
-void add(Keys& k, const std::vector<Entry>& entries) {
-  for (const auto& [name, sub] : entries) {
-    k.names.push_back(name);
-    k.shapes.push_back(sub);
-  }
 }
 
 const char* const kTemperatureReserved =
