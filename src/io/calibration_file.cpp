@@ -157,7 +157,7 @@ const char* model_text(SensorKind k) {
 
 // ---- the keys a calibration file may hold (issue 12: a file means one thing) -----------
 // Every object of every version has an explicit list of keys: the reader's own keys and the
-// extras that some writer emits (io/calibration_file.cpp, apps/imualign/calibrate_output.cpp,
+// extras that some writer emits (io/calibration_file.cpp, calib/calibration_extras.cpp,
 // docs/format_calibration.md). Any other key is refused with its path, its place in the file
 // and the keys its object takes, so that a misspelt "bais_dps" cannot leave a default behind
 // (docs/decisions.md).
@@ -218,7 +218,7 @@ Keys provenance_keys() {
   return object({{"method", value()}, {"tool_version", value()}, {"inputs", array_of({{"role", value()}, {"path", value()}, {"sha256", value()}})}});
 }
 
-// The gyro extras of the rate-table methods (calibrate_output.cpp rate_table_extras; the top
+// The gyro extras of the rate-table methods (calib/calibration_extras.cpp rate_table_extras; the top
 // level of versions 1 and 2) and of the angle and rigid methods (angle_rigid_extras).
 std::vector<Entry> gyro_method_extras(int version) {
   std::vector<Entry> e = {
@@ -264,13 +264,16 @@ std::vector<Entry> gyro_method_extras(int version) {
                                    {"imu_tk_T", value()},
                                    {"imu_tk_K", value()},
                                    {"moves", value()},
-                                   {"residual_rms", value()}};
+                                   {"residual_rms", value()},
+                                   {"bias_check", residual_check_keys()},
+                                   {"bias_drift_var_rad2_s2", value()},
+                                   {"bias_spread_rad_s", value()}};
     e.insert(e.end(), v3.begin(), v3.end());
   }
   return e;
 }
 
-// The accelerometer extras (calibrate_output.cpp accel_extras).
+// The accelerometer extras (calib/calibration_extras.cpp accel_extras).
 std::vector<Entry> accel_method_extras() {
   return {{"imu_tk_T", value()},
           {"imu_tk_K", value()},
@@ -335,6 +338,17 @@ Keys file_keys(int version) {
                    {"static_intervals", array_of({{"t_begin_s", value()}, {"t_end_s", value()}, {"samples", value()}})},
                    {"metrics", values({"rms_norm_error_m_s2", "rms_direction_error_deg", "max_direction_error_deg"})},
                    {"session_notes", value()},
+                   {"pose_accounting", object({{"found", value()},
+                                               {"kept", value()},
+                                               {"dropped_too_short", value()},
+                                               {"dropped_not_static", value()},
+                                               {"dropped_residual_inconsistent", value()},
+                                               {"dropped", array_of({{"t_begin_s", value()}, {"t_end_s", value()}, {"reason", value()}})}})},
+                   {"threshold_trials", array_of({{"multiplier", value()},
+                                                  {"intervals", value()},
+                                                  {"consistent", value()},
+                                                  {"rms_norm_error_m_s2", value()},
+                                                  {"reduced_chi2", value()}})},
                    {"temperature", refused(kTemperatureReserved)},
                    {"accel", refused("version 3 names this block \"accelerometer\"")}});
   }

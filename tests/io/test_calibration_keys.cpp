@@ -62,7 +62,7 @@ ImuCalibration full_calibration() {
   return c;
 }
 
-// The extras that the CLI's writers emit (apps/imualign/calibrate_output.cpp), the union of
+// The extras that the CLI's writers emit (calib/calibration_extras.cpp), the union of
 // every method's: rate table, angle and rigid, field (gyro); accel_extras; field (top).
 io::CalibrationExtras every_extra() {
   const io::Json v3 = io::Json::array({0.1, 0.2, 0.3});
@@ -108,6 +108,9 @@ io::CalibrationExtras every_extra() {
   x.gyro["imu_tk_K"] = m3;
   x.gyro["moves"] = 12;
   x.gyro["residual_rms"] = 0.001;
+  x.gyro["bias_check"] = {{"tested", true}, {"chi2", 3.0}, {"dof", 2}, {"p_value", 0.2}, {"suspect", false}, {"summary", "ok"}};
+  x.gyro["bias_drift_var_rad2_s2"] = v3;
+  x.gyro["bias_spread_rad_s"] = v3;
   x.accel["imu_tk_T"] = m3;
   x.accel["imu_tk_K"] = m3;
   x.accel["chi2"] = 3.0;
@@ -119,6 +122,17 @@ io::CalibrationExtras every_extra() {
   x.top["static_intervals"] = io::Json::array({{{"t_begin_s", 0.0}, {"t_end_s", 2.0}, {"samples", 200}}});
   x.top["metrics"] = {{"rms_norm_error_m_s2", 0.001}, {"rms_direction_error_deg", 0.01}, {"max_direction_error_deg", 0.02}};
   x.top["session_notes"] = io::Json::array({"a session note"});
+  x.top["pose_accounting"] = {{"found", 3},
+                              {"kept", 2},
+                              {"dropped_too_short", 1},
+                              {"dropped_not_static", 0},
+                              {"dropped_residual_inconsistent", 0},
+                              {"dropped", io::Json::array({{{"t_begin_s", 5.0}, {"t_end_s", 5.5}, {"reason", "too short"}}})}};
+  x.top["threshold_trials"] = io::Json::array({{{"multiplier", 2.0},
+                                                 {"intervals", 3},
+                                                 {"consistent", 2},
+                                                 {"rms_norm_error_m_s2", 0.001},
+                                                 {"reduced_chi2", 1.1}}});
   return x;
 }
 
