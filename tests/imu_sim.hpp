@@ -67,12 +67,22 @@ struct TurnLog {
   std::vector<Eigen::Vector3d> turn_rad;  // per turning step: angle * body axis (the reference), in order
 };
 
-inline TurnLog turn_log(const std::vector<TurnStep>& steps, const TriadModel& gyro, double sigma_gyro_rad_s,
-                        double sigma_accel_m_s2, std::uint64_t seed, double rate_hz = 100.0) {
-  const double g = 9.80665;
+// The first pose of turn_log: R_nav_body with body (1,1,1)/sqrt(3) up (nav z up). After a
+// turn step the attitude is R * rotation_from_vector(axis_body * angle); the body-frame
+// vertical (the axis of a turntable yaw turn) is R^T z.
+inline Eigen::Matrix3d turn_log_start_attitude() {
   const Eigen::Vector3d up = Eigen::Vector3d::Ones().normalized();
   const Eigen::Vector3d tilt = up.cross(Eigen::Vector3d::UnitZ());
-  Eigen::Matrix3d R = rotation_from_vector(tilt.normalized() * std::acos(up.z()));  // R up = z
+  return rotation_from_vector(tilt.normalized() * std::acos(up.z()));  // R up = z
+}
+
+// earth_rate_nav_rad_s: a rate seen by the gyro in every attitude (Earth rate in the nav
+// frame, z up): gyro += M R^T Omega.
+inline TurnLog turn_log(const std::vector<TurnStep>& steps, const TriadModel& gyro, double sigma_gyro_rad_s,
+                        double sigma_accel_m_s2, std::uint64_t seed, double rate_hz = 100.0,
+                        const Eigen::Vector3d& earth_rate_nav_rad_s = Eigen::Vector3d::Zero()) {
+  const double g = 9.80665;
+  Eigen::Matrix3d R = turn_log_start_attitude();
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> n01(0.0, 1.0);
   const auto noise = [&](double s) {
@@ -124,7 +134,8 @@ inline TurnLog turn_log(const std::vector<TurnStep>& steps, const TriadModel& gy
       }
       out.log.t_s.push_back(static_cast<double>(i) / rate_hz);
       out.log.accel_m_s2.push_back(Rk.transpose() * Eigen::Vector3d(0, 0, g) + noise(sigma_accel_m_s2));
-      out.log.gyro_rad_s.push_back(gyro.M * omega + gyro.b_rad_s + noise(sigma_gyro_rad_s));
+      out.log.gyro_rad_s.push_back(gyro.M * (omega + Rk.transpose() * earth_rate_nav_rad_s) + gyro.b_rad_s +
+                                   noise(sigma_gyro_rad_s));
       out.log.line.push_back(i + 2);
       R_end = Rk;
     }

@@ -59,6 +59,7 @@ int run_field(const FieldFlags& f) {
   const io::Json j = io::imu_calibration_to_json(imu, field_extras(r, f.gravity_m_s2));
   write_calibration(f.out, j);
   const bool suspect = imu.suspect();
+  for (const auto& w : r.statics.warnings) std::fprintf(stderr, "field-calibrate: warning: %s\n", w.c_str());
   if (f.json) {
     print_json(j);
     return suspect_exit_code("field-calibrate", suspect);

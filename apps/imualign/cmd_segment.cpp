@@ -30,6 +30,7 @@ int run_segment(const SegmentFlags& f) {
     std::fputs(io::format_segment_table(m.segments, log.path).c_str(), stdout);
   }
   for (const auto& n : m.notes) std::fprintf(stderr, "segment: note: %s\n", n.c_str());
+  for (const auto& w : m.warnings) std::fprintf(stderr, "segment: warning: %s\n", w.c_str());
   return 0;
 }
 

@@ -457,6 +457,10 @@ FieldCalibrationResult field_calibrate(const io::ImuLog& log, const FieldCalibra
   check_static_intervals(log, out.statics.intervals, o.checks);
   out.gyro = calibrate_gyro_between_poses(log, out.statics.intervals, out.accel, o);
   if (o.joint_refinement) refine_jointly(log, out.statics.intervals, out.accel, out.gyro, o);
+  // A static interval that rotates (E65) corrupts the gyro part: the JSON's gyro notes say so.
+  std::vector<std::string> warnings;
+  for (const auto& w : out.statics.warnings) warnings.push_back("warning: " + w);
+  out.gyro.estimate.notes.insert(out.gyro.estimate.notes.begin(), warnings.begin(), warnings.end());
   check_scale_plausible(out.accel.estimate, "field calibration", o.scale_check);
   check_scale_plausible(out.gyro.estimate, "field calibration", o.scale_check);
   out.metrics = evaluate_field_calibration(log, out.statics.intervals, out.accel.estimate.A, out.accel.estimate.bias_si, out.gyro.estimate.A,

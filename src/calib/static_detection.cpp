@@ -24,6 +24,69 @@ std::size_t window_samples(const io::ImuLog& log, double window_s) {
   return std::max<std::size_t>(11, n | 1u);  // odd, at least 11 (imu_tk's lower bound)
 }
 
+std::string fixed_time(double t_s) {
+  std::ostringstream s;
+  s.setf(std::ios::fixed);
+  s.precision(3);
+  s << t_s;
+  return s.str();
+}
+
+// Centred moving mean and variance trace (sum of the per-axis sample variances) of x over
+// w samples (w odd); NaN within half a window of the ends. Running sums about a shift.
+void windowed_mean_var(const std::vector<Eigen::Vector3d>& x, std::size_t w, std::vector<Eigen::Vector3d>& mean,
+                       std::vector<double>& var_trace) {
+  const std::size_t n = x.size();
+  mean.assign(n, Eigen::Vector3d::Constant(std::nan("")));
+  var_trace.assign(n, std::nan(""));
+  if (w % 2 == 0) ++w;
+  if (w >= n) return;
+  const std::size_t h = w / 2;
+  const Eigen::Vector3d shift = x[0];
+  Eigen::Vector3d s1 = Eigen::Vector3d::Zero(), s2 = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < w; ++i) {
+    const Eigen::Vector3d d = x[i] - shift;
+    s1 += d;
+    s2 += d.cwiseAbs2();
+  }
+  const double nw = static_cast<double>(w);
+  for (std::size_t c = h;; ++c) {
+    mean[c] = shift + s1 / nw;
+    var_trace[c] = ((s2 - s1.cwiseAbs2() / nw) / (nw - 1.0)).cwiseMax(0.0).sum();
+    if (c + h + 1 >= n) break;
+    const Eigen::Vector3d add = x[c + h + 1] - shift;
+    const Eigen::Vector3d drop = x[c - h] - shift;
+    s1 += add - drop;
+    s2 += add.cwiseAbs2() - drop.cwiseAbs2();
+  }
+}
+
+// The gyro bias estimate of E65: among the window means m (of the accelerometer-quiet
+// samples), the one with the most others within radius r (on a subsample of at most
+// ~2000 points), then the mean of all of them within r of it. Rests share one bias and
+// crowd together; turns spread out, so the rests win even when they fill less than half.
+Eigen::Vector3d densest_mean(const std::vector<Eigen::Vector3d>& m, double r) {
+  const std::size_t stride = std::max<std::size_t>(1, (m.size() + 1999) / 2000);
+  std::vector<Eigen::Vector3d> sub;
+  for (std::size_t i = 0; i < m.size(); i += stride) sub.push_back(m[i]);
+  std::size_t best = 0, best_count = 0;
+  for (std::size_t i = 0; i < sub.size(); ++i) {
+    std::size_t c = 0;
+    for (const auto& y : sub) c += (y - sub[i]).norm() < r ? 1 : 0;
+    if (c > best_count) best_count = c, best = i;
+  }
+  Eigen::Vector3d centre = sub[best];
+  for (int pass = 0; pass < 2; ++pass) {  // re-centre on the members' mean
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    double k = 0;
+    for (const auto& y : m) {
+      if ((y - centre).norm() < r) sum += y, k += 1;
+    }
+    if (k > 0) centre = sum / k;
+  }
+  return centre;
+}
+
 }  // namespace
 
 std::vector<double> accel_variance_norm(const io::ImuLog& log, std::size_t w) {
@@ -112,20 +175,125 @@ StaticDetection detect_static_intervals(const io::ImuLog& log, const StaticDetec
   }
   d.threshold_multiplier = std::isnan(o.threshold_multiplier) ? 2.0 : o.threshold_multiplier;
   d.threshold_var_norm = d.threshold_multiplier * d.reference_var_norm;
+  std::vector<char> quiet(n, 0);
+  for (std::size_t i = 0; i < n; ++i) quiet[i] = !std::isnan(v[i]) && v[i] < d.threshold_var_norm;
+  if (!(o.gyro_rate_sigma > 0) || !(o.gyro_rate_floor_rad_s >= 0)) {
+    throw std::invalid_argument("static detection: gyro_rate_sigma must be positive and gyro_rate_floor_rad_s not negative");
+  }
+  // E65: the windowed mean rate, less the bias estimate, within k sigma of the mean (or the
+  // floor). The bias estimate is made even when use_gyro is false: the rotation check uses it.
+  std::vector<Eigen::Vector3d> gm;
+  std::vector<double> gv;
+  windowed_mean_var(log.gyro_rad_s, w, gm, gv);
+  std::vector<Eigen::Vector3d> quiet_means;
+  std::vector<double> quiet_vars;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (quiet[i] && !std::isnan(gv[i])) quiet_means.push_back(gm[i]), quiet_vars.push_back(gv[i]);
+  }
+  if (!quiet_means.empty()) {
+    d.gyro_reference_var_trace_rad2_s2 = median(quiet_vars);
+    d.gyro_rate_threshold_rad_s =
+        std::max(o.gyro_rate_sigma * std::sqrt(d.gyro_reference_var_trace_rad2_s2 / static_cast<double>(w)),
+                 o.gyro_rate_floor_rad_s);
+    d.gyro_bias_estimate_rad_s = densest_mean(quiet_means, d.gyro_rate_threshold_rad_s);
+    d.has_gyro_bias_estimate = true;
+  }
+  if (o.use_gyro && d.has_gyro_bias_estimate) {
+    std::size_t rejected = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (quiet[i] && !((gm[i] - d.gyro_bias_estimate_rad_s).norm() < d.gyro_rate_threshold_rad_s)) {
+        quiet[i] = 0;
+        ++rejected;
+      }
+    }
+    d.gyro_rejected_s = static_cast<double>(rejected) * log.sample_interval_s;
+    std::ostringstream note;
+    note.precision(3);
+    note << "gyro test (E65): static windows keep their mean rate within " << units::rad_to_deg(d.gyro_rate_threshold_rad_s)
+         << " deg/s of the bias estimate";
+    if (rejected > 0) {
+      note << "; " << d.gyro_rejected_s
+           << " s that the accelerometer calls quiet turn faster (turns about the vertical, or steady turns): motion";
+    }
+    d.notes.push_back(note.str());
+  }
   const auto min_count = static_cast<std::size_t>(std::llround(o.min_static_s / log.sample_interval_s));
   std::size_t start = 0;
   bool inside = false;
   for (std::size_t i = 0; i <= n; ++i) {
-    const bool quiet = i < n && !std::isnan(v[i]) && v[i] < d.threshold_var_norm;
-    if (quiet && !inside) {
+    const bool quiet_i = i < n && quiet[i];
+    if (quiet_i && !inside) {
       start = i;
       inside = true;
-    } else if (!quiet && inside) {
+    } else if (!quiet_i && inside) {
       inside = false;
       if (i - start >= min_count) d.intervals.push_back(summarize_interval(log, start, i - start));
     }
   }
+  check_static_rotation(log, d, o);
   return d;
+}
+
+void check_static_rotation(const io::ImuLog& log, StaticDetection& d, const StaticDetectionOptions& o) {
+  d.rotation.assign(d.intervals.size(), StaticRotationCheck{});
+  d.warnings.clear();
+  // Bias b and pooled white-noise variance s_i^2 over all intervals (each about its own mean).
+  double total = 0.0;
+  Eigen::Vector3d b = Eigen::Vector3d::Zero(), ss = Eigen::Vector3d::Zero();
+  for (const auto& s : d.intervals) {
+    total += static_cast<double>(s.count);
+    b += s.mean_gyro_rad_s * static_cast<double>(s.count);
+    ss += s.gyro_var_rad2_s2 * (static_cast<double>(s.count) - 1.0);
+  }
+  const double dof = total - static_cast<double>(d.intervals.size());
+  if (d.intervals.empty() || !(dof > 0)) return;
+  b /= total;
+  // The robust estimate (densest quiet windows) when there is one: a turn hidden in an
+  // interval shifts the intervals' mean, never the rests' cluster.
+  if (d.has_gyro_bias_estimate) b = d.gyro_bias_estimate_rad_s;
+  const Eigen::Vector3d var = ss / dof;
+  const double dt = log.sample_interval_s;
+  std::vector<double> z;
+  for (std::size_t k = 0; k < d.intervals.size(); ++k) {
+    const StaticInterval& s = d.intervals[k];
+    const double T = static_cast<double>(s.count) * dt;
+    StaticRotationCheck& c = d.rotation[k];
+    c.angle_rad = ((s.mean_gyro_rad_s - b) * T).norm();
+    // ARW: N_i^2 T = s_i^2 dt T; bias uncertainty: (s_i^2 / total) T^2.
+    c.sigma_rad = std::sqrt((var * dt * T + var / total * T * T).sum());
+    if (c.sigma_rad > 0) z.push_back(c.angle_rad / c.sigma_rad);
+  }
+  // Real gyros are not white (bias instability, quantisation): the interval means scatter
+  // more than ARW says. With 3 or more intervals, sigma is scaled by the median excess
+  // (|theta| / sigma has median 0.888 for white noise, sqrt of chi2_3's median over 3), so
+  // only an interval that rotates beyond the log's own scatter is named.
+  d.rotation_noise_factor = z.size() >= 3 ? std::max(1.0, median(z) / 0.8880) : 1.0;
+  if (d.rotation_noise_factor > 1.5) {
+    std::ostringstream note;
+    note.precision(3);
+    note << "the static intervals' mean rates scatter " << d.rotation_noise_factor
+         << " times what white noise gives (bias instability); the rotation check (E65) allows for it";
+    d.notes.push_back(note.str());
+  }
+  for (std::size_t k = 0; k < d.intervals.size(); ++k) {
+    const StaticInterval& s = d.intervals[k];
+    const double T = static_cast<double>(s.count) * dt;
+    StaticRotationCheck& c = d.rotation[k];
+    c.sigma_rad *= d.rotation_noise_factor;
+    c.limit_rad = o.rotation_sigma * c.sigma_rad + o.unmodelled_rate_rad_s * T;
+    c.rotates = c.angle_rad > c.limit_rad;
+    if (c.rotates) {
+      std::ostringstream msg;
+      msg.precision(3);
+      msg << "static interval " << k + 1 << " (t_s " << fixed_time(s.t_begin_s) << " to " << fixed_time(s.t_end_s)
+          << ") rotates: the gyro integrates "
+          << units::rad_to_deg(c.angle_rad) << " deg over it beyond the bias of the static intervals, above the "
+          << units::rad_to_deg(c.limit_rad) << " deg that noise allows (" << o.rotation_sigma
+          << " sigma of angle random walk and bias, plus Earth rate; E65). A turn the detector did not see corrupts the "
+             "gyro bias: cut it out in the segment table, or record the rest again";
+      d.warnings.push_back(msg.str());
+    }
+  }
 }
 
 void check_static_intervals(const io::ImuLog& log, const std::vector<StaticInterval>& intervals,
@@ -196,6 +364,7 @@ MotionSegmentation segment_motion(const io::ImuLog& log, const MotionSegmentatio
   for (const auto& s : st) n_static += static_cast<double>(s.count);
   for (const auto& s : st) m.gyro_bias_rad_s += s.mean_gyro_rad_s * static_cast<double>(s.count) / n_static;
   m.notes = m.statics.notes;
+  m.warnings = m.statics.warnings;
   m.notes.push_back("gyro bias = mean over all static intervals (Earth rate ignored)");
   const auto moving = [&](std::size_t first, std::size_t end) {
     MotionSegment seg;
