@@ -90,7 +90,7 @@ TEST(FieldCalibration, NoWorseThanImuTkOnTheT265Log) {
 
 // imu_tk's own parameters T, K, b (README.txt of ../shared/data/imu_tk_t265) against ours,
 // at imu_tk's threshold multiplier 2 (imu_tk extracted 41 intervals there, t265.log; our
-// detector finds 45 at the same multiplier, so the interval sets are close, not identical).
+// detector finds 43 at the same multiplier (45 before its gyro test, E65), so the interval sets are close, not identical).
 // Ours: a = M_a f + b_a with M_a = (T_a K_a)^-1, G = M_g omega + b_g with M_g = (T_g K_g)^-1.
 // Stated tolerances, from the measured differences (printed):
 //  - scale (diagonal of M): accelerometer within 1.5e-3, gyro within 2.5e-3;

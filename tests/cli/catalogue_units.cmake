@@ -54,15 +54,18 @@ if(EXISTS ${units_t265}/t265_gyr.mat AND EXISTS ${units_t265}/t265_acc.mat)
   units_make(t265_deg "" ${units_rescale} ${units_t265}/t265_gyr.mat units_t265_gyr_deg.mat 57.29577951308232 1 3)
   units_make(t265_rad "" ${units_rescale} ${units_t265}/t265_gyr.mat units_t265_gyr_rad.mat 0.017453292519943295 1 3)
   units_make(t265_x2_5 "" ${units_rescale} ${units_t265}/t265_gyr.mat units_t265_gyr_x2_5.mat 2.5 1 3)
-  set(units_field field-calibrate --imu-tk-acc ${units_t265}/t265_acc.mat --rebuild-time --gravity-m-s2 9.8016)
+  # The ratios are over the moves between the static intervals; the gyro test of static
+# detection (issue 13, E65) drops accelerometer-quiet windows that turn (45 -> 43 intervals
+# on this log), so they moved from 63.42 and 2.767.
+set(units_field field-calibrate --imu-tk-acc ${units_t265}/t265_acc.mat --rebuild-time --gravity-m-s2 9.8016)
   units_bad(field_rad_s_as_deg units_t265_gyr_deg.mat units.make_t265_deg
-    "gyro field calibration: on every move that tilts more than 20 deg the gyro turns at least 63.42 times the tilt that gravity shows (a gyro in its unit turns about 1 time it on a direct move, never less): the log looks like deg/s labelled rad/s (ratio 180/pi = 57.3); fix the log's unit, or give --allow-unusual-scale for a raw-count calibration"
+    "gyro field calibration: on every move that tilts more than 20 deg the gyro turns at least 64.52 times the tilt that gravity shows (a gyro in its unit turns about 1 time it on a direct move, never less): the log looks like deg/s labelled rad/s (ratio 180/pi = 57.3); fix the log's unit, or give --allow-unusual-scale for a raw-count calibration"
     ${units_field} --imu-tk-gyro units_t265_gyr_deg.mat)
   units_bad(field_deg_as_rad_s units_t265_gyr_rad.mat units.make_t265_rad
     "the gyro turns at least 0.01932 times the tilt that gravity shows (a gyro in its unit turns about 1 time it on a direct move, never less): the log looks like rad/s labelled deg/s (ratio pi/180 = 0.01745)"
     ${units_field} --imu-tk-gyro units_t265_gyr_rad.mat)
   units_bad(field_wrong_scale units_t265_gyr_x2_5.mat units.make_t265_x2_5
-    "the gyro turns at least 2.767 times the tilt that gravity shows (a gyro in its unit turns about 1 time it on a direct move, never less): raw counts or a wrong scale in the log (no unit slip gives this ratio)"
+    "the gyro turns at least 2.815 times the tilt that gravity shows (a gyro in its unit turns about 1 time it on a direct move, never less): raw counts or a wrong scale in the log (no unit slip gives this ratio)"
     ${units_field} --imu-tk-gyro units_t265_gyr_x2_5.mat)
   # Accepted with the flag (the residual check then judges it: SUSPECT, exit 3).
   imualign_cli_test(NAME units.field_allowed DEPENDS units.make_t265_x2_5 EXIT 3

@@ -3,13 +3,16 @@
 imualign_cli_test(NAME field.help ARGS field-calibrate --help STDOUT "hand-held.*--rebuild-time.*Example")
 imualign_cli_test(NAME field.no_input ARGS field-calibrate EXIT 1 STDERR "give --log, or --imu-tk-acc with --imu-tk-gyro")
 set(t265 ${IMUALIGN_SHARED_DATA}/imu_tk_t265)
+  # Static detection with the gyro test (issue 13, E65) keeps 43 intervals (45 with the
+  # accelerometer alone: 15 s of accelerometer-quiet windows turn faster than 0.2 deg/s);
+  # on them both fits meet gravity better (rms(|a| - g): ours 0.018x -> 0.0170, imu_tk's 0.0185 -> 0.0170).
   imualign_cli_test(NAME field.t265_vs_imu_tk
     REQUIRES ${t265}/t265_acc.mat ${t265}/t265_gyr.mat
     ARGS field-calibrate --imu-tk-acc ${t265}/t265_acc.mat --imu-tk-gyro ${t265}/t265_gyr.mat --rebuild-time
          --gravity-m-s2 9.8016 --compare-imu-tk-acc ${t265}/t265_test_imu_acc.calib
          --compare-imu-tk-gyro ${t265}/t265_test_imu_gyro.calib --out field_t265.json
     EXIT 3
-    STDOUT "static intervals.*imualign +rms\\(\\|a\\| - g\\) 0\\.018.*rms 0\\.[0-9]+ deg.*imu_tk +rms\\(\\|a\\| - g\\) 0\\.0185.*rms 1\\.7.*accelerometer: SUSPECT: chi2.*gyro: SUSPECT: chi2.*time rebuilt"
+    STDOUT "static intervals.*imualign +rms\\(\\|a\\| - g\\) 0\\.0169.*rms 0\\.[0-9]+ deg.*imu_tk +rms\\(\\|a\\| - g\\) 0\\.0170.*rms 1\\.7.*accelerometer: SUSPECT: chi2.*gyro: SUSPECT: chi2.*time rebuilt"
     STDERR "field-calibrate: the result is SUSPECT \\(exit code 3\\)"
     MUST_EXIST field_t265.json)
   # The T265's pose means scatter 0.006 m/s^2 and its moves 0.15 deg beyond white noise
@@ -18,7 +21,7 @@ set(t265 ${IMUALIGN_SHARED_DATA}/imu_tk_t265)
     REQUIRES ${t265}/t265_acc.mat ${t265}/t265_gyr.mat
     ARGS field-calibrate --imu-tk-acc ${t265}/t265_acc.mat --imu-tk-gyro ${t265}/t265_gyr.mat --rebuild-time
          --gravity-m-s2 9.8016 --accel-model-error-m-s2 0.006 --gyro-model-error-deg 0.15
-    STDOUT "accelerometer: chi2 [0-9.]+ for 36 degrees of freedom, p = [0-9.e-]+: the residuals are consistent with the noise of the pose means and a model error of 0\\.006 m/s\\^2\n  gyro: chi2 [0-9.]+ for 79 degrees of freedom.*consistent.*model error of 0\\.15 deg")
+    STDOUT "accelerometer: chi2 [0-9.]+ for 34 degrees of freedom, p = [0-9.e-]+: the residuals are consistent with the noise of the pose means and a model error of 0\\.006 m/s\\^2\n  gyro: chi2 [0-9.]+ for 75 degrees of freedom.*consistent.*model error of 0\\.15 deg")
   imualign_cli_test(NAME field.t265_coarse_time_refused
     REQUIRES ${t265}/t265_acc.mat ${t265}/t265_gyr.mat
     ARGS field-calibrate --imu-tk-acc ${t265}/t265_acc.mat --imu-tk-gyro ${t265}/t265_gyr.mat --out field_bad.json
