@@ -144,6 +144,50 @@ inline TurnLog turn_log(const std::vector<TurnStep>& steps, const TriadModel& gy
   return out;
 }
 
+// Steps of a turntable session for turn_log: a turn "about the vertical" (a yaw turn of
+// the table) takes the current body-frame vertical R^T z as its axis, the attitude tracked
+// as turn_log does (issue 13).
+struct TurnSession {
+  std::vector<TurnStep> steps;
+  Eigen::Matrix3d R = turn_log_start_attitude();
+  std::vector<bool> yaw;  // per turning step: about the vertical
+  void rest(double s) { steps.push_back({s, Eigen::Vector3d::UnitX(), 0.0, 0.0, 0.0}); }
+  void turn(const Eigen::Vector3d& axis_body, double angle_deg, double duration_s, double ramp_s = 0.0,
+            bool about_vertical = false) {
+    const double a = angle_deg * std::numbers::pi / 180.0;
+    steps.push_back({duration_s, axis_body, a, ramp_s, 0.0});
+    R = R * rotation_from_vector(axis_body.normalized() * a);
+    yaw.push_back(about_vertical);
+  }
+  void yaw_turn(double angle_deg, double duration_s, double ramp_s = 0.0) {
+    turn(R.transpose() * Eigen::Vector3d::UnitZ(), angle_deg, duration_s, ramp_s, true);
+  }
+};
+
+// Yaw turns of +90, -90, 180, +90 (constant rate), -90 deg about the vertical mixed with
+// 90-deg tilts about body x, y, z, rests of 3 s (4 s at the ends) between them.
+inline TurnSession turntable_yaw_session() {
+  TurnSession s;
+  s.rest(4.0);
+  s.turn(Eigen::Vector3d::UnitX(), 90, 1.5);  // tilt
+  s.rest(3.0);
+  s.yaw_turn(90, 1.5);
+  s.rest(3.0);
+  s.yaw_turn(-90, 1.5);
+  s.rest(3.0);
+  s.turn(Eigen::Vector3d::UnitY(), 90, 1.5);  // tilt
+  s.rest(3.0);
+  s.yaw_turn(180, 2.5);
+  s.rest(3.0);
+  s.turn(Eigen::Vector3d::UnitZ(), -90, 1.5);  // tilt
+  s.rest(3.0);
+  s.yaw_turn(90, 2.0, 0.3);  // constant rate
+  s.rest(3.0);
+  s.yaw_turn(-90, 1.5);
+  s.rest(4.0);
+  return s;
+}
+
 // Rests of rest_s and 90-deg single-axis turns of move_s about the given body axes, each
 // turned back (+axis then -axis) so that the IMU returns to its start pose.
 inline std::vector<TurnStep> there_and_back(const std::vector<Eigen::Vector3d>& axes, double rest_s = 3.0,

@@ -248,9 +248,20 @@ void check_static_rotation(const io::ImuLog& log, StaticDetection& d, const Stat
   const double dof = total - static_cast<double>(d.intervals.size());
   if (d.intervals.empty() || !(dof > 0)) return;
   b /= total;
-  // The robust estimate (densest quiet windows) when there is one: a turn hidden in an
-  // interval shifts the intervals' mean, never the rests' cluster.
-  if (d.has_gyro_bias_estimate) b = d.gyro_bias_estimate_rad_s;
+  // A turn hidden in an interval shifts the intervals' mean: b is robust instead. With 3 or
+  // more intervals, the per-axis median of the interval means (the rests outvote an
+  // interval that turns); with fewer, the gyro test's estimate (densest quiet windows).
+  if (d.intervals.size() >= 3) {
+    for (int a = 0; a < 3; ++a) {
+      std::vector<double> m;
+      for (const auto& s : d.intervals) m.push_back(s.mean_gyro_rad_s(a));
+      std::sort(m.begin(), m.end());
+      const std::size_t h = m.size() / 2;
+      b(a) = m.size() % 2 ? m[h] : 0.5 * (m[h - 1] + m[h]);
+    }
+  } else if (d.has_gyro_bias_estimate) {
+    b = d.gyro_bias_estimate_rad_s;
+  }
   const Eigen::Vector3d var = ss / dof;
   const double dt = log.sample_interval_s;
   std::vector<double> z;

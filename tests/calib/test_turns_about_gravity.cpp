@@ -32,44 +32,8 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 constexpr double kSigmaGyro = 0.003;  // rad/s per sample at 100 Hz (ARW 3e-4 rad/sqrt(s))
 constexpr double kSigmaAccel = 0.02;  // m/s^2 per sample
 
-// Steps of a turntable session: a turn "about the vertical" takes the current body-frame
-// vertical R^T z as its axis (the attitude is tracked as turn_log does).
-struct Session {
-  std::vector<test::TurnStep> steps;
-  Eigen::Matrix3d R = test::turn_log_start_attitude();
-  std::vector<bool> yaw;  // per turning step
-  void rest(double s) { steps.push_back({s, Eigen::Vector3d::UnitX(), 0.0, 0.0, 0.0}); }
-  void turn(const Eigen::Vector3d& axis_body, double angle_deg, double duration_s, double ramp_s = 0.0, bool is_yaw = false) {
-    steps.push_back({duration_s, axis_body, angle_deg * kDeg, ramp_s, 0.0});
-    R = R * rotation_from_vector(axis_body.normalized() * angle_deg * kDeg);
-    yaw.push_back(is_yaw);
-  }
-  void yaw_turn(double angle_deg, double duration_s, double ramp_s = 0.0) {
-    turn(R.transpose() * Eigen::Vector3d::UnitZ(), angle_deg, duration_s, ramp_s, true);
-  }
-};
-
-Session turntable_session() {
-  Session s;
-  s.rest(4.0);
-  s.turn(Eigen::Vector3d::UnitX(), 90, 1.5);  // tilt
-  s.rest(3.0);
-  s.yaw_turn(90, 1.5);
-  s.rest(3.0);
-  s.yaw_turn(-90, 1.5);
-  s.rest(3.0);
-  s.turn(Eigen::Vector3d::UnitY(), 90, 1.5);  // tilt
-  s.rest(3.0);
-  s.yaw_turn(180, 2.5);
-  s.rest(3.0);
-  s.turn(Eigen::Vector3d::UnitZ(), -90, 1.5);  // tilt
-  s.rest(3.0);
-  s.yaw_turn(90, 2.0, 0.3);  // constant rate
-  s.rest(3.0);
-  s.yaw_turn(-90, 1.5);
-  s.rest(4.0);
-  return s;
-}
+using Session = test::TurnSession;
+Session turntable_session() { return test::turntable_yaw_session(); }
 
 // The non-static segments that overlap [first, end) of the log.
 std::vector<const calib::MotionSegment*> moving_over(const calib::MotionSegmentation& m, std::size_t first, std::size_t end) {

@@ -22,8 +22,9 @@
 // bias; turns do not), so a constant-rate turn, whose gyro variance is as low as a rest's,
 // is still caught by its rate. The floor (0.2 deg/s) keeps Earth rate (0.004 deg/s) and
 // slow bias drift from splitting a long rest. Each static interval is then checked for
-// rotation: its integrated angle |(mean_k - b) T_k|, with b that bias estimate (robust to
-// a turn hidden in an interval; the mean over all intervals when there is none),
+// rotation: its integrated angle |(mean_k - b) T_k|, with b robust to a turn hidden in an
+// interval (the per-axis median of the interval means with 3 or more intervals, else the
+// gyro test's bias estimate),
 // against rotation_sigma times what angle random walk and the bias uncertainty give (scaled
 // by the median excess scatter of the intervals, for real gyros' non-white noise), plus
 // unmodelled_rate_rad_s * T_k (Earth rate differs between poses); beyond it, a warning.
