@@ -53,13 +53,31 @@ void bind_field(py::module_& m) {
       .def_readwrite("window_s", &StaticDetectionOptions::window_s)
       .def_readwrite("min_static_s", &StaticDetectionOptions::min_static_s)
       .def_readwrite("init_static_s", &StaticDetectionOptions::init_static_s)
-      .def_readwrite("threshold_multiplier", &StaticDetectionOptions::threshold_multiplier);
+      .def_readwrite("threshold_multiplier", &StaticDetectionOptions::threshold_multiplier)
+      .def_readwrite("use_gyro", &StaticDetectionOptions::use_gyro)
+      .def_readwrite("gyro_rate_sigma", &StaticDetectionOptions::gyro_rate_sigma)
+      .def_readwrite("gyro_rate_floor_rad_s", &StaticDetectionOptions::gyro_rate_floor_rad_s)
+      .def_readwrite("rotation_sigma", &StaticDetectionOptions::rotation_sigma)
+      .def_readwrite("unmodelled_rate_rad_s", &StaticDetectionOptions::unmodelled_rate_rad_s);
+  py::class_<StaticRotationCheck>(m, "StaticRotationCheck")
+      .def_readonly("angle_rad", &StaticRotationCheck::angle_rad)
+      .def_readonly("sigma_rad", &StaticRotationCheck::sigma_rad)
+      .def_readonly("limit_rad", &StaticRotationCheck::limit_rad)
+      .def_readonly("rotates", &StaticRotationCheck::rotates);
   py::class_<StaticDetection>(m, "StaticDetection")
       .def_readonly("intervals", &StaticDetection::intervals)
       .def_readonly("reference_var_norm", &StaticDetection::reference_var_norm)
       .def_readonly("threshold_multiplier", &StaticDetection::threshold_multiplier)
       .def_readonly("threshold_var_norm", &StaticDetection::threshold_var_norm)
-      .def_readonly("notes", &StaticDetection::notes);
+      .def_readonly("has_gyro_bias_estimate", &StaticDetection::has_gyro_bias_estimate)
+      .def_readonly("gyro_bias_estimate_rad_s", &StaticDetection::gyro_bias_estimate_rad_s)
+      .def_readonly("gyro_reference_var_trace_rad2_s2", &StaticDetection::gyro_reference_var_trace_rad2_s2)
+      .def_readonly("gyro_rate_threshold_rad_s", &StaticDetection::gyro_rate_threshold_rad_s)
+      .def_readonly("gyro_rejected_s", &StaticDetection::gyro_rejected_s)
+      .def_readonly("rotation", &StaticDetection::rotation)
+      .def_readonly("rotation_noise_factor", &StaticDetection::rotation_noise_factor)
+      .def_readonly("notes", &StaticDetection::notes)
+      .def_readonly("warnings", &StaticDetection::warnings);
   m.def("detect_static_intervals", &detect_static_intervals, py::arg("log"), py::arg("options") = StaticDetectionOptions{});
 
   py::enum_<AccelMethod>(m, "AccelMethod")

@@ -42,6 +42,9 @@ Subcommand add_segment(CLI::App& root) {
   app->footer(
       "Columns: kind (static, rotation, constant-rate, motion), times s, measured axis (sensor frame) and angle deg,\n"
       "and empty reference_axis_x,y,z / reference_angle_deg to fill for the angle and rigid methods (docs/formats.md).\n"
+      "Static means both sensors rest: the accelerometer's variance and the gyro's rate against the rests' bias, so a turn\n"
+      "about the vertical is a rotation row; a static interval whose gyro still integrates beyond its noise is named in a\n"
+      "warning on stderr (docs/math.md E65).\n"
       "Example:\n  imualign segment --log session.csv --out segments.csv\n"
       "  (fill the reference angles, then) imualign calibrate --method angle --log session.csv --segments-table segments.csv");
   app->add_option("--log", f->log, "IMU CSV log")->check(CLI::ExistingFile);

@@ -95,3 +95,28 @@ def test_openvins_intrinsics_round_trip():
     np.testing.assert_allclose(ia.gyro_M_from_intrinsics(back), Mg, atol=1e-15)
     np.testing.assert_allclose(ia.accel_M_from_intrinsics(back), Ma, atol=1e-15)
     assert "gyroscope_noise_density: 0.0001" in text
+
+
+def test_static_detection_uses_the_gyro_for_a_turn_about_the_vertical():
+    """Issue 13: a 5 deg/s yaw turn (gravity fixed in the sensor frame) between rests is no
+    static interval; the accelerometer alone calls all of it static and the rotation check
+    names it (E65)."""
+    rng = np.random.default_rng(5)
+    rate_hz, g = 100.0, 9.80665
+    rate = np.concatenate([np.zeros(1000), np.full(1800, math.radians(5.0)), np.zeros(1000)])
+    n = rate.size
+    t = np.arange(n) / rate_hz
+    accel = np.tile([0.0, 0.0, g], (n, 1)) + rng.normal(scale=0.02, size=(n, 3))
+    bias = np.array([0.004, -0.002, 0.003])
+    gyro = np.outer(rate, [0.0, 0.0, 1.0]) + bias + rng.normal(scale=0.003, size=(n, 3))
+    log = ia.ImuLog(t, accel, gyro)
+    d = ia.detect_static_intervals(log)
+    assert len(d.intervals) == 2
+    assert d.intervals[0].t_end_s < 10.0 and d.intervals[1].t_begin_s > 28.0
+    np.testing.assert_allclose(d.gyro_bias_estimate_rad_s, bias, atol=5e-4)
+    assert d.gyro_rejected_s > 17.0 and not d.warnings
+    o = ia.StaticDetectionOptions()
+    o.use_gyro = False
+    a = ia.detect_static_intervals(log, o)
+    assert len(a.intervals) == 1 and a.rotation[0].rotates and len(a.warnings) == 1
+    assert abs(a.rotation[0].angle_rad - math.radians(90.0)) < math.radians(1.0)
