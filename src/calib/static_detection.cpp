@@ -275,10 +275,10 @@ void check_static_rotation(const io::ImuLog& log, StaticDetection& d, const Stat
     if (c.sigma_rad > 0) z.push_back(c.angle_rad / c.sigma_rad);
   }
   // Real gyros are not white (bias instability, quantisation): the interval means scatter
-  // more than ARW says. With 3 or more intervals, sigma is scaled by the median excess
+  // more than ARW says. With 5 or more intervals, sigma is scaled by the median excess
   // (|theta| / sigma has median 0.888 for white noise, sqrt of chi2_3's median over 3), so
   // only an interval that rotates beyond the log's own scatter is named.
-  d.rotation_noise_factor = z.size() >= 3 ? std::max(1.0, median(z) / 0.8880) : 1.0;
+  d.rotation_noise_factor = z.size() >= 5 ? std::max(1.0, median(z) / 0.8880) : 1.0;
   if (d.rotation_noise_factor > 1.5) {
     std::ostringstream note;
     note.precision(3);

@@ -11,7 +11,8 @@
 //  - a slow constant-rate yaw turn (5 deg/s for 18 s) is not static;
 //  - a 600 s rest of a navigation-grade gyro with Earth rate (45 deg latitude) between
 //    tilts is one static interval with no warning; with the rate floor removed, Earth rate
-//    (which differs between attitudes by more than the noise of such a gyro) splits the rests.
+//    (which differs between attitudes by more than the noise of such a gyro) splits the rests;
+//  - the turntable checks and a creep under the gyro test's floor, over 100 seeds.
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
@@ -188,4 +189,81 @@ TEST(TurnsAboutGravity, ALongRestWithEarthRateIsOneStaticInterval) {
   const calib::StaticDetection split = calib::detect_static_intervals(sim.log, no_floor);
   EXPECT_LT(split.gyro_rate_threshold_rad_s, 1e-4);
   EXPECT_LT(split.intervals.size(), 3u);
+}
+
+// The single-seed checks above as batteries over 100 seeds: segmentation finds every turn
+// in every seed, no static interval is flagged, the bias stays within 4 sigma, and the turn
+// angles' z = (measured - truth) / sigma have mean z^2 within 4 standard errors of 1 (800
+// turns: 1 +- 0.2) and at most 8 beyond 3 sigma (expected 2.2). A creep of 0.1 deg/s about
+// the vertical for 30 s, under the gyro test's floor, is named by the rotation check in at
+// least 95 seeds, and the rests around it in at most 1.
+TEST(TurnsAboutGravity, EveryTurnWithinItsReportedSigmaOver100Seeds) {
+  const Session ses = turntable_session();
+  const TriadModel g = test::general_gyro();
+  int found = 0, warned = 0, bias_beyond = 0, beyond3 = 0, turns = 0;
+  double z2 = 0.0;
+  for (std::uint64_t seed = 1; seed <= 100; ++seed) {
+    const test::TurnLog sim = test::turn_log(ses.steps, g, kSigmaGyro, kSigmaAccel, seed);
+    const calib::MotionSegmentation m = calib::segment_motion(sim.log);
+    warned += m.warnings.empty() ? 0 : 1;
+    std::vector<calib::MotionSegment> table = m.segments;
+    bool ok = true;
+    for (std::size_t k = 1, turn = 0; k < ses.steps.size(); k += 2, ++turn) {
+      const auto over = moving_over(m, sim.step_first[k], sim.step_first[k + 1]);
+      if (over.size() != 1 || over.front()->kind == SegmentKind::kMotion || over.front()->first > sim.step_first[k] ||
+          over.front()->first + over.front()->count < sim.step_first[k + 1]) {
+        ok = false;
+        continue;
+      }
+      for (auto& row : table) {
+        if (row.first != over.front()->first) continue;
+        row.reference_axis = sim.turn_rad[turn].normalized();
+        row.reference_angle_rad = sim.turn_rad[turn].norm();
+      }
+    }
+    if (!ok) continue;
+    ++found;
+    const calib::AngleRigidSession a = calib::calibrate_angle_rigid_log(sim.log, table, {}, "simulated table");
+    const Eigen::Vector3d sb = a.noise.sigma_bias_rad_s;
+    for (int i = 0; i < 3; ++i) bias_beyond += std::fabs(a.noise.bias_rad_s(i) - g.b_rad_s(i)) > 4.0 * sb(i) ? 1 : 0;
+    for (std::size_t k = 0; k < a.rotations.size(); ++k) {
+      const calib::AngleRotation& r = a.rotations[k];
+      const double T = r.duration_s();
+      const Eigen::Vector3d truth = g.M * sim.turn_rad[k], u = truth.normalized();
+      const Eigen::Vector3d var = r.noise_var_rad2 + (sb * T).cwiseAbs2();
+      const double z = ((r.integrated_rad - a.noise.bias_rad_s * T).norm() - truth.norm()) / std::sqrt(u.dot(var.cwiseProduct(u)));
+      z2 += z * z;
+      beyond3 += std::fabs(z) > 3.0 ? 1 : 0;
+      ++turns;
+    }
+  }
+  std::printf("100 seeds: every turn found in %d, warnings in %d, bias axes beyond 4 sigma %d; %d turns, mean z^2 %.3f, "
+              "%d beyond 3 sigma\n",
+              found, warned, bias_beyond, turns, z2 / turns, beyond3);
+  EXPECT_EQ(found, 100);
+  EXPECT_EQ(warned, 0);
+  EXPECT_LE(bias_beyond, 1);
+  EXPECT_EQ(turns, 800);
+  EXPECT_NEAR(z2 / turns, 1.0, 0.2);
+  EXPECT_LE(beyond3, 8);
+
+  int named = 0, false_alarms = 0;
+  for (std::uint64_t seed = 1; seed <= 100; ++seed) {
+    Session s;
+    s.rest(5.0);
+    s.turn(Eigen::Vector3d::UnitX(), 90, 1.5);
+    s.rest(5.0);
+    s.yaw_turn(3.0, 31.0, 0.5);  // 0.1 deg/s
+    s.rest(5.0);
+    s.turn(Eigen::Vector3d::UnitY(), 90, 1.5);
+    s.rest(5.0);
+    const test::TurnLog sim = test::turn_log(s.steps, g, kSigmaGyro, kSigmaAccel, seed);
+    const calib::StaticDetection d = calib::detect_static_intervals(sim.log);
+    ASSERT_EQ(d.intervals.size(), 3u) << "seed " << seed;
+    named += d.rotation[1].rotates ? 1 : 0;
+    false_alarms += (d.rotation[0].rotates ? 1 : 0) + (d.rotation[2].rotates ? 1 : 0);
+  }
+  std::printf("creep of 3 deg in 40 s: named in %d of 100 seeds, rests flagged %d times\n", named, false_alarms);
+  EXPECT_GE(named, 95);
+  EXPECT_LE(false_alarms, 1);
 }

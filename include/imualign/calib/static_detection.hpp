@@ -26,7 +26,7 @@
 // interval (the per-axis median of the interval means with 3 or more intervals, else the
 // gyro test's bias estimate),
 // against rotation_sigma times what angle random walk and the bias uncertainty give (scaled
-// by the median excess scatter of the intervals, for real gyros' non-white noise), plus
+// by the median excess scatter of 5 or more intervals, for real gyros' non-white noise), plus
 // unmodelled_rate_rad_s * T_k (Earth rate differs between poses); beyond it, a warning.
 //
 // Motion segments are the stretches between static intervals, classified from the gyro
