@@ -177,8 +177,11 @@ StaticDetection detect_static_intervals(const io::ImuLog& log, const StaticDetec
   d.threshold_var_norm = d.threshold_multiplier * d.reference_var_norm;
   std::vector<char> quiet(n, 0);
   for (std::size_t i = 0; i < n; ++i) quiet[i] = !std::isnan(v[i]) && v[i] < d.threshold_var_norm;
-  if (!(o.gyro_rate_sigma > 0) || !(o.gyro_rate_floor_rad_s >= 0)) {
-    throw std::invalid_argument("static detection: gyro_rate_sigma must be positive and gyro_rate_floor_rad_s not negative");
+  if (!(o.gyro_rate_sigma > 0) || !(o.gyro_rate_floor_rad_s >= 0) || !(o.rotation_sigma > 0) ||
+      !(o.unmodelled_rate_rad_s >= 0)) {
+    throw std::invalid_argument(
+        "static detection: gyro_rate_sigma and rotation_sigma must be positive, gyro_rate_floor_rad_s and "
+        "unmodelled_rate_rad_s not negative");
   }
   // E65: the windowed mean rate, less the bias estimate, within k sigma of the mean (or the
   // floor). The bias estimate is made even when use_gyro is false: the rotation check uses it.
@@ -298,7 +301,7 @@ void check_static_rotation(const io::ImuLog& log, StaticDetection& d, const Stat
       msg.precision(3);
       msg << "static interval " << k + 1 << " (t_s " << fixed_time(s.t_begin_s) << " to " << fixed_time(s.t_end_s)
           << ") rotates: the gyro integrates "
-          << units::rad_to_deg(c.angle_rad) << " deg over it beyond the bias of the static intervals, above the "
+          << units::rad_to_deg(c.angle_rad) << " deg over it beyond the rests' bias, above the "
           << units::rad_to_deg(c.limit_rad) << " deg that noise allows (" << o.rotation_sigma
           << " sigma of angle random walk and bias, plus Earth rate; E65). A turn the detector did not see corrupts the "
              "gyro bias: cut it out in the segment table, or record the rest again";
