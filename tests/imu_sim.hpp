@@ -67,12 +67,22 @@ struct TurnLog {
   std::vector<Eigen::Vector3d> turn_rad;  // per turning step: angle * body axis (the reference), in order
 };
 
-inline TurnLog turn_log(const std::vector<TurnStep>& steps, const TriadModel& gyro, double sigma_gyro_rad_s,
-                        double sigma_accel_m_s2, std::uint64_t seed, double rate_hz = 100.0) {
-  const double g = 9.80665;
+// The first pose of turn_log: R_nav_body with body (1,1,1)/sqrt(3) up (nav z up). After a
+// turn step the attitude is R * rotation_from_vector(axis_body * angle); the body-frame
+// vertical (the axis of a turntable yaw turn) is R^T z.
+inline Eigen::Matrix3d turn_log_start_attitude() {
   const Eigen::Vector3d up = Eigen::Vector3d::Ones().normalized();
   const Eigen::Vector3d tilt = up.cross(Eigen::Vector3d::UnitZ());
-  Eigen::Matrix3d R = rotation_from_vector(tilt.normalized() * std::acos(up.z()));  // R up = z
+  return rotation_from_vector(tilt.normalized() * std::acos(up.z()));  // R up = z
+}
+
+// earth_rate_nav_rad_s: a rate seen by the gyro in every attitude (Earth rate in the nav
+// frame, z up): gyro += M R^T Omega.
+inline TurnLog turn_log(const std::vector<TurnStep>& steps, const TriadModel& gyro, double sigma_gyro_rad_s,
+                        double sigma_accel_m_s2, std::uint64_t seed, double rate_hz = 100.0,
+                        const Eigen::Vector3d& earth_rate_nav_rad_s = Eigen::Vector3d::Zero()) {
+  const double g = 9.80665;
+  Eigen::Matrix3d R = turn_log_start_attitude();
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> n01(0.0, 1.0);
   const auto noise = [&](double s) {
@@ -124,13 +134,58 @@ inline TurnLog turn_log(const std::vector<TurnStep>& steps, const TriadModel& gy
       }
       out.log.t_s.push_back(static_cast<double>(i) / rate_hz);
       out.log.accel_m_s2.push_back(Rk.transpose() * Eigen::Vector3d(0, 0, g) + noise(sigma_accel_m_s2));
-      out.log.gyro_rad_s.push_back(gyro.M * omega + gyro.b_rad_s + noise(sigma_gyro_rad_s));
+      out.log.gyro_rad_s.push_back(gyro.M * (omega + Rk.transpose() * earth_rate_nav_rad_s) + gyro.b_rad_s +
+                                   noise(sigma_gyro_rad_s));
       out.log.line.push_back(i + 2);
       R_end = Rk;
     }
     R = R_end;
   }
   return out;
+}
+
+// Steps of a turntable session for turn_log: a turn "about the vertical" (a yaw turn of
+// the table) takes the current body-frame vertical R^T z as its axis, the attitude tracked
+// as turn_log does (issue 13).
+struct TurnSession {
+  std::vector<TurnStep> steps;
+  Eigen::Matrix3d R = turn_log_start_attitude();
+  std::vector<bool> yaw;  // per turning step: about the vertical
+  void rest(double s) { steps.push_back({s, Eigen::Vector3d::UnitX(), 0.0, 0.0, 0.0}); }
+  void turn(const Eigen::Vector3d& axis_body, double angle_deg, double duration_s, double ramp_s = 0.0,
+            bool about_vertical = false) {
+    const double a = angle_deg * std::numbers::pi / 180.0;
+    steps.push_back({duration_s, axis_body, a, ramp_s, 0.0});
+    R = R * rotation_from_vector(axis_body.normalized() * a);
+    yaw.push_back(about_vertical);
+  }
+  void yaw_turn(double angle_deg, double duration_s, double ramp_s = 0.0) {
+    turn(R.transpose() * Eigen::Vector3d::UnitZ(), angle_deg, duration_s, ramp_s, true);
+  }
+};
+
+// Yaw turns of +90, -90, 180, +90 (constant rate), -90 deg about the vertical mixed with
+// 90-deg tilts about body x, y, z, rests of 3 s (4 s at the ends) between them.
+inline TurnSession turntable_yaw_session() {
+  TurnSession s;
+  s.rest(4.0);
+  s.turn(Eigen::Vector3d::UnitX(), 90, 1.5);  // tilt
+  s.rest(3.0);
+  s.yaw_turn(90, 1.5);
+  s.rest(3.0);
+  s.yaw_turn(-90, 1.5);
+  s.rest(3.0);
+  s.turn(Eigen::Vector3d::UnitY(), 90, 1.5);  // tilt
+  s.rest(3.0);
+  s.yaw_turn(180, 2.5);
+  s.rest(3.0);
+  s.turn(Eigen::Vector3d::UnitZ(), -90, 1.5);  // tilt
+  s.rest(3.0);
+  s.yaw_turn(90, 2.0, 0.3);  // constant rate
+  s.rest(3.0);
+  s.yaw_turn(-90, 1.5);
+  s.rest(4.0);
+  return s;
 }
 
 // Rests of rest_s and 90-deg single-axis turns of move_s about the given body axes, each

@@ -62,6 +62,7 @@ int run_field(const FieldFlags& f) {
                r.gyro.estimate.bias_si(1), r.gyro.estimate.bias_si(2), r.gyro.estimate.sigma_bias_si(0),
                r.gyro.estimate.sigma_bias_si(1), r.gyro.estimate.sigma_bias_si(2),
                r.gyro.drift_modelled ? "drift between the static intervals included" : "white noise; no drift detected");
+  for (const auto& w : r.statics.warnings) std::fprintf(stderr, "field-calibrate: warning: %s\n", w.c_str());
   if (f.json) {
     print_json(j);
     return suspect_exit_code("field-calibrate", suspect);

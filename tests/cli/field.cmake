@@ -3,6 +3,9 @@
 imualign_cli_test(NAME field.help ARGS field-calibrate --help STDOUT "hand-held.*--rebuild-time.*Example")
 imualign_cli_test(NAME field.no_input ARGS field-calibrate EXIT 1 STDERR "give --log, or --imu-tk-acc with --imu-tk-gyro")
 set(t265 ${IMUALIGN_SHARED_DATA}/imu_tk_t265)
+  # Static detection with the gyro test (issue 13, E67) keeps 43 intervals (45 with the
+  # accelerometer alone: 15 s of accelerometer-quiet windows turn faster than 0.2 deg/s);
+  # on them both fits meet gravity better (rms(|a| - g): ours 0.018x -> 0.0170, imu_tk's 0.0185 -> 0.0170).
   imualign_cli_test(NAME field.t265_vs_imu_tk
     REQUIRES ${t265}/t265_acc.mat ${t265}/t265_gyr.mat
     ARGS field-calibrate --imu-tk-acc ${t265}/t265_acc.mat --imu-tk-gyro ${t265}/t265_gyr.mat --rebuild-time
