@@ -16,7 +16,9 @@
 #include "imualign/core/units.hpp"
 #include "imualign/io/atomic_file.hpp"
 #include "imualign/io/json.hpp"
+#include "imualign/io/allan_json.hpp"
 #include "imualign/noise/allan.hpp"
+#include "imualign/noise/allan_file.hpp"
 #include "imualign/noise/averaging_time.hpp"
 #include "imualign/noise/channel_csv.hpp"
 #include "imualign/io/kalibr_imu.hpp"
@@ -50,38 +52,11 @@ struct AllanFlags {
   bool quiet = false;
 };
 
-// Display units: gyro rate deviations in deg/h, accelerometer ones in mg; --si keeps rad/s
-// and m/s^2. TDEV is an angle (velocity) deviation: deg or rad (m/s).
-struct Display {
-  std::string unit;  // for names: deg_h, rad_s, mg, m_s2, deg, rad, m_s
-  double from_si = 1.0;
-};
-
-Display display(SensorKind s, bool tdev, bool si) {
-  if (s == SensorKind::kGyro) {
-    if (tdev) return si ? Display{"rad", 1.0} : Display{"deg", units::kDegPerRad};
-    return si ? Display{"rad_s", 1.0} : Display{"deg_h", units::kDegPerRad * units::kSecondsPerHour};
-  }
-  if (tdev) return {"m_s", 1.0};
-  return si ? Display{"m_s2", 1.0} : Display{"mg", 1e3 / units::kStandardGravity_m_s2};
+io::AllanUnit display(SensorKind s, bool si) {
+  return io::allan_deviation_unit(s == SensorKind::kGyro ? imualign::SensorKind::kGyro : imualign::SensorKind::kAccelerometer, false, si);
 }
-
-// Noise-term names and factors from SI (rad/s or m/s^2 based) per sensor, display or SI.
-struct TermUnits {
-  const char* name[5];
-  double from_si[5];
-};
-
-TermUnits term_units(SensorKind s, bool si) {
-  const double deg = units::kDegPerRad, h = units::kSecondsPerHour;
-  if (s == SensorKind::kGyro) {
-    if (si) return {{"quantization_rad", "arw_rad_rts", "bias_instability_rad_s", "rrw_rad_s_rts", "rate_ramp_rad_s2"}, {1, 1, 1, 1, 1}};
-    return {{"quantization_deg", "arw_deg_rthr", "bias_instability_deg_h", "rrw_deg_h_rthr", "rate_ramp_deg_h2"},
-            {deg, deg * 60.0, deg * h, deg * h * 60.0, deg * h * h}};
-  }
-  if (si) return {{"quantization_m_s", "vrw_m_s_rts", "bias_instability_m_s2", "rrw_m_s2_rts", "rate_ramp_m_s3"}, {1, 1, 1, 1, 1}};
-  return {{"quantization_m_s", "vrw_m_s_rthr", "bias_instability_mg", "rrw_m_s2_rts", "rate_ramp_m_s3"},
-          {1, 60.0, 1e3 / units::kStandardGravity_m_s2, 1, 1}};
+io::AllanUnit term_unit(SensorKind s, bool si, int i) {
+  return io::allan_term_unit(s == SensorKind::kGyro ? imualign::SensorKind::kGyro : imualign::SensorKind::kAccelerometer, si, i);
 }
 
 std::vector<std::string> split_list(const std::string& s) {
@@ -93,8 +68,6 @@ std::vector<std::string> split_list(const std::string& s) {
   }
   return out;
 }
-
-io::Json number_or_null(double v) { return std::isfinite(v) ? io::Json(v) : io::Json(nullptr); }
 
 struct ChannelResult {
   noise::AllanCurve curve;
@@ -162,74 +135,32 @@ int run_allan(const AllanFlags& f) {
   }
   bar.finish();
 
-  // Curve: CSV, one row per tau, columns per channel with units in the names.
-  const auto& first = results.front().curve.points;
-  std::string text = "tau_s,m";
-  for (std::size_t k = 0; k < csv.columns.size(); ++k) {
-    const std::string& b = csv.units[k].base;
-    const Display d = display(csv.units[k].sensor, tdev, f.si);
-    text += fmt::format(",{0}_n,{0}_alpha,{0}_edf,{0}_{1}_{2},{0}_lo_{2},{0}_hi_{2}", b, f.estimator, d.unit);
-  }
-  text += '\n';
-  for (std::size_t i = 0; i < first.size(); ++i) {
-    text += fmt::format("{:.9g},{}", first[i].tau_s, first[i].m);
-    for (std::size_t k = 0; k < results.size(); ++k) {
-      const auto& p = results[k].curve.points[i];
-      const double s = display(csv.units[k].sensor, tdev, f.si).from_si;
-      text += fmt::format(",{},{},{:.6g},{:.9g},{:.9g},{:.9g}", p.n, p.alpha, p.edf, p.dev * s, p.lo * s, p.hi * s);
-    }
-    text += '\n';
-  }
-
-  io::Json j;
-  j["format"] = "imualign-allan";
-  j["version"] = 1;
-  j["input"] = f.in;
-  j["estimator"] = f.estimator;
-  j["data_type"] = f.phase ? "angle" : "rate";
-  j["sample_rate_hz"] = csv.sample_rate_hz;
-  j["samples"] = csv.rows;
-  j["confidence"] = f.confidence;
-  j["confidence_note"] = f.confidence == noise::kOneSigmaConfidence
+  io::AllanFile file;
+  file.input = f.in;
+  file.estimator = f.estimator;
+  file.angle_data = f.phase;
+  file.time_deviation = tdev;
+  file.sample_rate_hz = csv.sample_rate_hz;
+  file.samples = static_cast<long long>(csv.rows);
+  file.confidence = f.confidence;
+  file.confidence_note = f.confidence == noise::kOneSigmaConfidence
                              ? "two-sided one sigma, erf(1/sqrt(2)) = 0.6826894921 (Stable32's 0.683)"
                              : "two-sided, as given by --confidence";
-  j["chi2_quantiles"] = "Stable32: exact up to 100 dof, Wilson-Hilferty (Abramowitz-Stegun 26.4.17) above";
-  j["units"] = f.si ? "SI" : "display (deg/h, deg/sqrt(h), mg, m/s/sqrt(h))";
-  j["channels"] = io::Json::array();
+  file.chi2_quantiles = "Stable32: exact up to 100 dof, Wilson-Hilferty (Abramowitz-Stegun 26.4.17) above";
+  file.si = f.si;
   io::KalibrImu kal;
   kal.update_rate_hz = csv.sample_rate_hz;
   auto keep_max = [](std::optional<double>& slot, double v) { slot = slot ? std::max(*slot, v) : v; };
   for (std::size_t k = 0; k < results.size(); ++k) {
     const auto& r = results[k];
     const SensorKind sensor = csv.units[k].sensor;
-    const Display d = display(sensor, tdev, f.si);
-    io::Json c;
-    c["column"] = csv.columns[k];
-    c["sensor"] = sensor == SensorKind::kGyro ? "gyro" : "accel";
-    c["deviation_unit"] = d.unit;
-    c["mean_" + display(sensor, false, f.si).unit] = r.curve.mean_rate * display(sensor, false, f.si).from_si;
-    io::Json pts = io::Json::array();
-    for (const auto& p : r.curve.points) {
-      pts.push_back({{"tau_s", p.tau_s}, {"m", p.m}, {"n", p.n}, {"alpha", p.alpha}, {"noise_id", std::string(p.noise_id)},
-                     {"edf", p.edf}, {f.estimator + "_" + d.unit, p.dev * d.from_si}, {"lo_" + d.unit, p.lo * d.from_si},
-                     {"hi_" + d.unit, p.hi * d.from_si}});
-    }
-    c["points"] = pts;
-    const TermUnits tu = term_units(sensor, f.si);
-    const Display rate = display(sensor, false, f.si);
+    io::AllanFileChannel c = noise::allan_file_channel(csv.columns[k], sensor, r.curve, r.terms, r.terms_note, r.readouts);
+    const io::AllanUnit rate = display(sensor, f.si);
     if (r.terms) {
-      const noise::NoiseTerm* t[5] = {&r.terms->Q, &r.terms->N, &r.terms->B, &r.terms->K, &r.terms->R};
-      io::Json terms;
-      for (int i = 0; i < 5; ++i) {
-        terms[tu.name[i]] = {{"value", t[i]->value * tu.from_si[i]}, {"sigma", t[i]->sigma * tu.from_si[i]},
-                             {"at_bound", t[i]->at_bound}};
-      }
-      terms["reduced_chi2"] = r.terms->reduced_chi2;
-      terms["points"] = r.terms->points;
-      c["noise_terms"] = terms;
-      std::fprintf(stderr, "allan: %s: %s %.4g, %s %.4g, %s %.4g (fit, %d points)\n", csv.columns[k].c_str(), tu.name[1],
-                   t[1]->value * tu.from_si[1], tu.name[2], t[2]->value * tu.from_si[2], tu.name[3],
-                   t[3]->value * tu.from_si[3], r.terms->points);
+      const io::AllanUnit n = term_unit(sensor, f.si, 1), b = term_unit(sensor, f.si, 2), kk = term_unit(sensor, f.si, 3);
+      std::fprintf(stderr, "allan: %s: %s %.4g, %s %.4g, %s %.4g (fit, %d points)\n", csv.columns[k].c_str(), n.name.c_str(),
+                   r.terms->N.value * n.from_si, b.name.c_str(), r.terms->B.value * b.from_si, kk.name.c_str(),
+                   r.terms->K.value * kk.from_si, r.terms->points);
       if (sensor == SensorKind::kGyro) {
         keep_max(kal.gyroscope_noise_density, r.terms->N.value);
         keep_max(kal.gyroscope_random_walk, r.terms->K.value);
@@ -237,40 +168,33 @@ int run_allan(const AllanFlags& f) {
         keep_max(kal.accelerometer_noise_density, r.terms->N.value);
         keep_max(kal.accelerometer_random_walk, r.terms->K.value);
       }
-    } else if (!r.terms_note.empty()) {
-      c["noise_terms"] = nullptr;
-      c["noise_terms_note"] = r.terms_note;
-    }
-    if (r.terms) {
-      c["slope_readouts"] = {{tu.name[1], number_or_null(r.readouts.N ? *r.readouts.N * tu.from_si[1] : NAN)},
-                             {tu.name[2], number_or_null(r.readouts.B ? *r.readouts.B * tu.from_si[2] : NAN)},
-                             {tu.name[3], number_or_null(r.readouts.K ? *r.readouts.K * tu.from_si[3] : NAN)},
-                             {"tau_at_minimum_s", r.readouts.tau_at_minimum_s}};
     }
     const double target_disp = sensor == SensorKind::kGyro ? f.target_deg_h : f.target_mg;
     if (std::isfinite(target_disp) && !tdev) {
       const double target_si = sensor == SensorKind::kGyro ? units::deg_h_to_rad_s(target_disp)
                                                            : target_disp * 1e-3 * units::kStandardGravity_m_s2;
-      io::Json a;
-      a["target_" + rate.unit] = target_si * rate.from_si;
-      const auto put = [&](const char* key, const std::optional<noise::AveragingTime>& at) {
-        if (!at) {
-          a[key] = nullptr;
-          return;
-        }
-        a[key] = {{"tau_s", at->tau_s}, {"grid_tau_s", at->grid_tau_s}, {"dev_at_grid_" + rate.unit, at->dev_at_grid * rate.from_si}};
+      io::AllanFileAveraging a;
+      a.target = target_si;
+      const auto say = [&](const char* key, const std::optional<noise::AveragingTime>& at) {
+        if (!at) return;
         std::fprintf(stderr, "allan: %s: %s: %.4g %s reached at tau = %.4g s (first grid tau %.4g s)\n", csv.columns[k].c_str(),
-                     key, target_si * rate.from_si, rate.unit.c_str(), at->tau_s, at->grid_tau_s);
+                     key, target_si * rate.from_si, rate.name.c_str(), at->tau_s, at->grid_tau_s);
       };
-      put("measured", noise::averaging_time(r.curve, target_si));
+      const auto measured = noise::averaging_time(r.curve, target_si);
+      say("measured", measured);
+      a.measured = noise::allan_file_crossing(measured);
       if (r.terms) {
-        put("model", noise::averaging_time(*r.terms, target_si, r.curve.tau0_s,
-                                           static_cast<double>(csv.rows) / csv.sample_rate_hz));
+        const auto model = noise::averaging_time(*r.terms, target_si, r.curve.tau0_s, static_cast<double>(csv.rows) / csv.sample_rate_hz);
+        say("model", model);
+        a.has_model = true;
+        a.model = noise::allan_file_crossing(model);
       }
-      c["averaging_time"] = a;
+      c.averaging = a;
     }
-    j["channels"].push_back(c);
+    file.channels.push_back(std::move(c));
   }
+  const io::Json j = io::allan_file_to_json(file);
+  const std::string text = io::allan_curve_csv(file);
 
   // Outputs: the curve CSV to --out ('-' = stdout unless --json), JSON to stdout with --json.
   if (f.json) (void)io::dump(j);  // refuses a non-finite number before any file is written

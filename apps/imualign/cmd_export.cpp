@@ -44,7 +44,7 @@ void require_positive(const std::optional<double>& v, const char* key, const Exp
 // The noise of `allan --json`, with --rostopic and --update-rate-hz applied. Kalibr and
 // OpenVINS read all four keys: each must be there and positive.
 io::KalibrImu read_noise(const ExportFlags& f) {
-  io::KalibrImu n = io::kalibr_noise_from_allan_json(io::read_json_file(f.noise), f.noise);
+  io::KalibrImu n = io::kalibr_noise_from_allan(io::read_allan_json(f.noise));
   n.rostopic = f.rostopic;
   if (f.update_rate_hz > 0) n.update_rate_hz = f.update_rate_hz;
   require_positive(n.gyroscope_noise_density, "gyroscope_noise_density", f);

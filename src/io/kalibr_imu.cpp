@@ -84,37 +84,13 @@ KalibrImu parse_kalibr_imu_yaml(const std::string& text, const std::string& file
   return out;
 }
 
-KalibrImu kalibr_noise_from_allan_json(const Json& allan, const std::string& file) {
-  check_format(allan, file, "imualign-allan", 1);
-  const JsonFields top(allan, file, "");
-  const bool si = top.string_or("units", "") == "SI";
-  const double deg = units::kDegPerRad, h = units::kSecondsPerHour;
+KalibrImu kalibr_noise_from_allan(const AllanFile& allan) {
   KalibrImu out;
-  out.update_rate_hz = top.number_or("sample_rate_hz", 0.0);
-  const Json& channels = top.child("channels");
-  if (!channels.is_array()) top.fail("channels", "expected an array");
-  auto keep_max = [](std::optional<double>& slot, double v) {
-    if (!slot || v > *slot) slot = v;
-  };
-  for (std::size_t k = 0; k < channels.size(); ++k) {
-    const std::string where = "channels[" + std::to_string(k) + "]";
-    const JsonFields c(channels[k], file, where);
-    if (!c.has("noise_terms") || c.child("noise_terms").is_null()) continue;
-    const std::string sensor = c.string("sensor");
-    const JsonFields terms(c.child("noise_terms"), file, where + ".noise_terms");
-    auto value = [&](const char* key, double from_si) {
-      return JsonFields(terms.child(key), file, terms.path(key)).number("value") / from_si;
-    };
-    if (sensor == "gyro") {
-      keep_max(out.gyroscope_noise_density, si ? value("arw_rad_rts", 1.0) : value("arw_deg_rthr", deg * 60.0));
-      keep_max(out.gyroscope_random_walk, si ? value("rrw_rad_s_rts", 1.0) : value("rrw_deg_h_rthr", deg * h * 60.0));
-    } else if (sensor == "accel") {
-      keep_max(out.accelerometer_noise_density, si ? value("vrw_m_s_rts", 1.0) : value("vrw_m_s_rthr", 60.0));
-      keep_max(out.accelerometer_random_walk, value("rrw_m_s2_rts", 1.0));
-    } else {
-      c.fail("sensor", "expected 'gyro' or 'accel', found '" + sensor + "'");
-    }
-  }
+  out.update_rate_hz = allan.sample_rate_hz;
+  out.gyroscope_noise_density = largest_noise_density(allan, SensorKind::kGyro);
+  out.gyroscope_random_walk = largest_random_walk(allan, SensorKind::kGyro);
+  out.accelerometer_noise_density = largest_noise_density(allan, SensorKind::kAccelerometer);
+  out.accelerometer_random_walk = largest_random_walk(allan, SensorKind::kAccelerometer);
   return out;
 }
 

@@ -12,4 +12,5 @@ target_sources(imualign_noise PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/time_error.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/total_family.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/theo1.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/allan_file.cpp
 )

@@ -506,56 +506,30 @@ BudgetSection budget_section_from_json(const io::Json& j, const std::string& fil
   return b;
 }
 
-std::vector<AllanChannel> allan_channels_from_json(const io::Json& j, const std::string& file) {
-  io::check_format(j, file, "imualign-allan", 1);
-  const io::JsonFields f(j, file, "");
-  const std::string estimator = f.string("estimator");
-  const io::Json& channels = f.child("channels");
+std::vector<AllanChannel> allan_channels(const io::AllanFile& a, const std::string& file) {
   std::vector<AllanChannel> out;
-  for (std::size_t k = 0; k < channels.size(); ++k) {
-    const std::string where = "channels[" + std::to_string(k) + "]";
-    const io::JsonFields c(channels[k], file, where);
-    if (c.string_or("sensor", "gyro") != "gyro") continue;
-    const std::string unit = c.string("deviation_unit");
-    double to_si = 0.0;
-    if (unit == "deg_h") {
-      to_si = 1.0 / kDegHPerRadS;
-    } else if (unit == "rad_s") {
-      to_si = 1.0;
-    } else {
-      c.fail("deviation_unit", "expected deg_h or rad_s for a gyro rate deviation, found '" + unit + "'");
+  for (std::size_t k = 0; k < a.channels.size(); ++k) {
+    const io::AllanFileChannel& c = a.channels[k];
+    if (c.sensor != SensorKind::kGyro) continue;
+    if (a.time_deviation) {
+      throw InputError(file, 0, 0, "channels[" + std::to_string(k) +
+                                       "].deviation_unit: expected deg_h or rad_s for a gyro rate deviation, found '" +
+                                       io::allan_deviation_unit(c.sensor, true, a.si).name + "'");
     }
     AllanChannel ch;
-    ch.label = c.string_or("column", where);
-    const io::Json& pts = c.child("points");
-    for (std::size_t i = 0; i < pts.size(); ++i) {
-      const io::JsonFields p(pts[i], file, where + ".points[" + std::to_string(i) + "]");
-      ch.tau_s.push_back(p.number("tau_s"));
-      ch.dev_rad_s.push_back(p.number(estimator + "_" + unit) * to_si);
-      ch.lo_rad_s.push_back(p.number_or("lo_" + unit, 0.0) * to_si);
-      ch.hi_rad_s.push_back(p.number_or("hi_" + unit, 0.0) * to_si);
+    ch.label = c.column;
+    for (const io::AllanFilePoint& p : c.points) {
+      ch.tau_s.push_back(p.tau_s);
+      ch.dev_rad_s.push_back(p.dev);
+      ch.lo_rad_s.push_back(p.lo);
+      ch.hi_rad_s.push_back(p.hi);
     }
     // `imualign allan --no-intervals` writes lo = hi = 0 (not computed): no bounds to draw.
     if (std::all_of(ch.hi_rad_s.begin(), ch.hi_rad_s.end(), [](double v) { return v == 0.0; })) {
       ch.lo_rad_s.clear();
       ch.hi_rad_s.clear();
     }
-    if (c.has("noise_terms") && channels[k]["noise_terms"].is_object()) {
-      const io::JsonFields t(c.child("noise_terms"), file, where + ".noise_terms");
-      const bool si = unit == "rad_s";
-      const double deg = units::kDegPerRad, h = units::kSecondsPerHour;
-      auto term = [&](const char* si_name, const char* display_name, double display_per_si) {
-        const io::JsonFields v(t.child(si ? si_name : display_name), file, t.path(si ? si_name : display_name));
-        return v.number("value") / (si ? 1.0 : display_per_si);
-      };
-      NoiseTermValues nt;
-      nt.Q_rad = term("quantization_rad", "quantization_deg", deg);
-      nt.N_rad_rts = term("arw_rad_rts", "arw_deg_rthr", deg * 60.0);
-      nt.B_rad_s = term("bias_instability_rad_s", "bias_instability_deg_h", deg * h);
-      nt.K_rad_s_rts = term("rrw_rad_s_rts", "rrw_deg_h_rthr", deg * h * 60.0);
-      nt.R_rad_s2 = term("rate_ramp_rad_s2", "rate_ramp_deg_h2", deg * h * h);
-      ch.terms = nt;
-    }
+    if (c.terms) ch.terms = NoiseTermValues{c.terms->Q.value, c.terms->N.value, c.terms->B.value, c.terms->K.value, c.terms->R.value};
     out.push_back(std::move(ch));
   }
   if (out.empty()) throw InputError(file, 0, 0, "channels: no gyro channel (the report plots gyro Allan deviations)");

@@ -272,30 +272,41 @@ TEST(ExchangeFormats, KalibrImuYamlRoundTripAndOneWriterOfTheKeys) {
   EXPECT_THROW(io::parse_kalibr_imu_yaml("update_rate: 100\n", "imu.yaml"), InputError);
 }
 
-TEST(ExchangeFormats, KalibrNoiseFromAllanJsonInDisplayAndSiUnits) {
-  // Display units: arw in deg/sqrt(h), rrw in deg/h/sqrt(h), vrw in m/s/sqrt(h).
+TEST(ExchangeFormats, KalibrNoiseFromAllanFileInDisplayAndSiUnits) {
+  // The allan file written in display units (arw deg/sqrt(h), rrw deg/h/sqrt(h), vrw
+  // m/s/sqrt(h)) or SI and read back: Kalibr gets the largest N and K per sensor, SI.
   const double N = 1.2e-4, K = 3.0e-6, Va = 1.5e-3, Ka = 2.0e-4;
-  const double deg = units::kDegPerRad, h = units::kSecondsPerHour;
-  auto channel = [](const char* sensor, io::Json terms) { return io::Json{{"sensor", sensor}, {"noise_terms", terms}}; };
-  io::Json display = {{"format", "imualign-allan"}, {"version", 1}, {"sample_rate_hz", 400.0}, {"units", "display"}};
-  display["channels"] = io::Json::array({
-      channel("gyro", {{"arw_deg_rthr", {{"value", N * deg * 60}}}, {"rrw_deg_h_rthr", {{"value", K * deg * h * 60}}}}),
-      channel("gyro", {{"arw_deg_rthr", {{"value", 0.5 * N * deg * 60}}}, {"rrw_deg_h_rthr", {{"value", 0.5 * K * deg * h * 60}}}}),
-      channel("accel", {{"vrw_m_s_rthr", {{"value", Va * 60}}}, {"rrw_m_s2_rts", {{"value", Ka}}}}),
-      {{"sensor", "gyro"}, {"noise_terms", nullptr}}});
-  const io::KalibrImu d = io::kalibr_noise_from_allan_json(display, "allan.json");
-  EXPECT_NEAR(*d.gyroscope_noise_density, N, 1e-18);  // the largest axis
-  EXPECT_NEAR(*d.gyroscope_random_walk, K, 1e-20);
-  EXPECT_NEAR(*d.accelerometer_noise_density, Va, 1e-17);
-  EXPECT_EQ(*d.accelerometer_random_walk, Ka);
-  EXPECT_EQ(d.update_rate_hz, 400.0);
-  io::Json si = {{"format", "imualign-allan"}, {"version", 1}, {"sample_rate_hz", 100.0}, {"units", "SI"}};
-  si["channels"] = io::Json::array({channel("gyro", {{"arw_rad_rts", {{"value", N}}}, {"rrw_rad_s_rts", {{"value", K}}}})});
-  const io::KalibrImu s = io::kalibr_noise_from_allan_json(si, "allan.json");
-  EXPECT_EQ(*s.gyroscope_noise_density, N);
-  EXPECT_FALSE(s.accelerometer_noise_density.has_value());
-  si["format"] = "imualign-calibration";
-  EXPECT_THROW(io::kalibr_noise_from_allan_json(si, "cal.json"), InputError);
+  auto channel = [](SensorKind sensor, double n, double k, bool fitted) {
+    io::AllanFileChannel c;
+    c.column = sensor == SensorKind::kGyro ? "gyro_x_dps" : "accel_x_m_s2";
+    c.sensor = sensor;
+    c.points.push_back({0.01, 1, 100, 0, "b1", 99.0, 1e-3, 0.9e-3, 1.1e-3});
+    if (fitted) {
+      c.terms = io::AllanFileTerms{};
+      c.terms->N.value = n;
+      c.terms->K.value = k;
+    } else {
+      c.terms_note = "not fitted";
+    }
+    return c;
+  };
+  io::AllanFile a;
+  a.sample_rate_hz = 400.0;
+  a.samples = 1000;
+  a.channels = {channel(SensorKind::kGyro, N, K, true), channel(SensorKind::kGyro, 0.5 * N, 0.5 * K, true),
+                channel(SensorKind::kAccelerometer, Va, Ka, true), channel(SensorKind::kGyro, 9.0, 9.0, false)};
+  for (bool si : {false, true}) {
+    a.si = si;
+    const io::AllanFile back = io::allan_file_from_json(io::parse_json(io::dump(io::allan_file_to_json(a)), "allan.json"), "allan.json");
+    const io::KalibrImu d = io::kalibr_noise_from_allan(back);
+    EXPECT_NEAR(*d.gyroscope_noise_density, N, 1e-18);  // the largest axis; the unfitted channel is skipped
+    EXPECT_NEAR(*d.gyroscope_random_walk, K, 1e-20);
+    EXPECT_NEAR(*d.accelerometer_noise_density, Va, 1e-17);
+    EXPECT_NEAR(*d.accelerometer_random_walk, Ka, 1e-19);
+    EXPECT_EQ(d.update_rate_hz, 400.0);
+  }
+  a.channels.erase(a.channels.begin() + 2);
+  EXPECT_FALSE(io::kalibr_noise_from_allan(a).accelerometer_noise_density.has_value());
 }
 
 TEST(ExchangeFormats, ImuTkSplitIsExactAndReadsBackLikeImuTkLoad) {

@@ -16,6 +16,7 @@
 #include <optional>
 #include <string>
 
+#include "imualign/io/allan_json.hpp"
 #include "imualign/io/json.hpp"
 
 namespace imualign::io {
@@ -42,10 +43,9 @@ std::string kalibr_imu_yaml(const KalibrImu& imu, const std::string& comment = "
 // InputError with file and line.
 KalibrImu parse_kalibr_imu_yaml(const std::string& text, const std::string& file);
 
-// The noise of `imualign allan --json` (format "imualign-allan", version 1; display or SI
-// units): per sensor, the largest fitted N and K over its channels, update_rate from
-// sample_rate_hz. Channels without fitted terms are skipped. Throws InputError when the file
-// is not an allan JSON.
-KalibrImu kalibr_noise_from_allan_json(const Json& allan, const std::string& file);
+// The noise of an allan result file (io::read_allan_json): per sensor, the largest fitted N
+// and K over its channels, update_rate from sample_rate_hz. Channels without fitted terms
+// are skipped.
+KalibrImu kalibr_noise_from_allan(const AllanFile& allan);
 
 }  // namespace imualign::io

@@ -20,6 +20,7 @@
 #include "imualign/core/decomposition.hpp"
 #include "imualign/core/estimate.hpp"
 #include "imualign/design/mount_budget.hpp"
+#include "imualign/io/allan_json.hpp"
 #include "imualign/io/calibration_file.hpp"
 #include "imualign/io/json.hpp"
 
@@ -116,8 +117,9 @@ CalibrationSection calibration_section(const calib::RateTableResult& result);
 void add_segment_residuals_from_json(CalibrationSection& section, const io::Json& calibration, const std::string& file);
 BudgetSection budget_section(const design::MountBudget& budget);
 BudgetSection budget_section_from_json(const io::Json& budget, const std::string& file);
-// Gyro channels of `imualign allan --json` ("imualign-allan" version 1, display or --si
-// units); accelerometer channels are skipped (the plot is in deg/h).
-std::vector<AllanChannel> allan_channels_from_json(const io::Json& allan, const std::string& file);
+// Gyro channels of an allan result file (io::read_allan_json, "imualign-allan" version 1,
+// display or --si units); accelerometer channels are skipped (the plot is in deg/h). `file`
+// names it in errors: no gyro channel, or an angle deviation (tdev) instead of a rate one.
+std::vector<AllanChannel> allan_channels(const io::AllanFile& allan, const std::string& file);
 
 }  // namespace imualign::report

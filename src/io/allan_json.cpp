@@ -1,0 +1,313 @@
+#include "imualign/io/allan_json.hpp"
+
+#include <fmt/format.h>
+
+#include <climits>
+#include <cmath>
+#include <stdexcept>
+
+#include "imualign/core/errors.hpp"
+#include "imualign/core/units.hpp"
+#include "imualign/io/column_units.hpp"
+
+namespace imualign::io {
+namespace {
+
+constexpr const char* kSiUnits = "SI";
+constexpr const char* kDisplayUnits = "display (deg/h, deg/sqrt(h), mg, m/s/sqrt(h))";
+
+// A deviation's unit in key names and its factor from SI: gyro rates in deg/h, accelerometer
+// ones in mg (SI: rad/s, m/s^2); TDEV is an angle (velocity): deg or rad (m/s).
+struct Unit {
+  std::string name;
+  double from_si = 1.0;
+};
+
+Unit deviation_unit(SensorKind s, bool tdev, bool si) {
+  if (s == SensorKind::kGyro) {
+    if (tdev) return si ? Unit{"rad", 1.0} : Unit{"deg", units::kDegPerRad};
+    return si ? Unit{"rad_s", 1.0} : Unit{"deg_h", units::kDegPerRad * units::kSecondsPerHour};
+  }
+  if (tdev) return {"m_s", 1.0};
+  return si ? Unit{"m_s2", 1.0} : Unit{"mg", 1e3 / units::kStandardGravity_m_s2};
+}
+
+// Names and factors from SI of the five terms Q, N, B, K, R.
+struct TermUnits {
+  const char* name[5];
+  double from_si[5];
+};
+
+TermUnits term_units(SensorKind s, bool si) {
+  const double deg = units::kDegPerRad, h = units::kSecondsPerHour;
+  if (s == SensorKind::kGyro) {
+    if (si) return {{"quantization_rad", "arw_rad_rts", "bias_instability_rad_s", "rrw_rad_s_rts", "rate_ramp_rad_s2"}, {1, 1, 1, 1, 1}};
+    return {{"quantization_deg", "arw_deg_rthr", "bias_instability_deg_h", "rrw_deg_h_rthr", "rate_ramp_deg_h2"},
+            {deg, deg * 60.0, deg * h, deg * h * 60.0, deg * h * h}};
+  }
+  if (si) return {{"quantization_m_s", "vrw_m_s_rts", "bias_instability_m_s2", "rrw_m_s2_rts", "rate_ramp_m_s3"}, {1, 1, 1, 1, 1}};
+  return {{"quantization_m_s", "vrw_m_s_rthr", "bias_instability_mg", "rrw_m_s2_rts", "rate_ramp_m_s3"},
+          {1, 60.0, 1e3 / units::kStandardGravity_m_s2, 1, 1}};
+}
+
+Json number_or_null(const std::optional<double>& v, double from_si) { return v ? Json(*v * from_si) : Json(nullptr); }
+
+Json crossing_json(const std::optional<AllanFileCrossing>& c, const Unit& rate) {
+  if (!c) return nullptr;
+  return {{"tau_s", c->tau_s}, {"grid_tau_s", c->grid_tau_s}, {"dev_at_grid_" + rate.name, c->dev_at_grid * rate.from_si}};
+}
+
+const char* sensor_name(SensorKind s) { return s == SensorKind::kGyro ? "gyro" : "accel"; }
+
+std::optional<AllanFileCrossing> crossing_from_json(const JsonFields& parent, const std::string& key, const Unit& rate) {
+  if (parent.child(key).is_null()) return std::nullopt;
+  const JsonFields c(parent.child(key), parent.file(), parent.path(key));
+  c.only_keys({"tau_s", "grid_tau_s", "dev_at_grid_" + rate.name});
+  return AllanFileCrossing{c.number("tau_s"), c.number("grid_tau_s"), c.number("dev_at_grid_" + rate.name) / rate.from_si};
+}
+
+bool boolean(const JsonFields& f, const std::string& key) {
+  const Json& v = f.child(key);
+  if (!v.is_boolean()) f.fail(key, "expected true or false, found " + v.dump());
+  return v.get<bool>();
+}
+
+}  // namespace
+
+AllanUnit allan_deviation_unit(SensorKind sensor, bool time_deviation, bool si) {
+  const Unit u = deviation_unit(sensor, time_deviation, si);
+  return {u.name, u.from_si};
+}
+
+AllanUnit allan_term_unit(SensorKind sensor, bool si, int i) {
+  if (i < 0 || i > 4) throw std::invalid_argument("allan_term_unit: term index from 0 (Q) to 4 (R)");
+  const TermUnits t = term_units(sensor, si);
+  return {t.name[i], t.from_si[i]};
+}
+
+std::string allan_curve_csv(const AllanFile& a) {
+  if (a.channels.empty()) throw std::invalid_argument("allan_curve_csv: no channel");
+  std::string text = "tau_s,m";
+  for (const AllanFileChannel& c : a.channels) {
+    const Unit d = deviation_unit(c.sensor, a.time_deviation, a.si);
+    text += fmt::format(",{0}_n,{0}_alpha,{0}_edf,{0}_{1}_{2},{0}_lo_{2},{0}_hi_{2}", classify_column(c.column).base, a.estimator, d.name);
+    if (c.points.size() != a.channels.front().points.size()) throw std::invalid_argument("allan_curve_csv: channels on different tau grids");
+  }
+  text += '\n';
+  const auto& first = a.channels.front().points;
+  for (std::size_t i = 0; i < first.size(); ++i) {
+    text += fmt::format("{:.9g},{}", first[i].tau_s, first[i].m);
+    for (const AllanFileChannel& c : a.channels) {
+      const AllanFilePoint& p = c.points[i];
+      const double s = deviation_unit(c.sensor, a.time_deviation, a.si).from_si;
+      for (double v : {p.dev * s, p.lo * s, p.hi * s}) {
+        if (!std::isfinite(v)) throw std::invalid_argument("allan_curve_csv: refusing to write a non-finite deviation");
+      }
+      text += fmt::format(",{},{},{:.6g},{:.9g},{:.9g},{:.9g}", p.n, p.alpha, p.edf, p.dev * s, p.lo * s, p.hi * s);
+    }
+    text += '\n';
+  }
+  return text;
+}
+
+Json allan_file_to_json(const AllanFile& a) {
+  Json j;
+  j["format"] = "imualign-allan";
+  j["version"] = 1;
+  j["input"] = a.input;
+  j["estimator"] = a.estimator;
+  j["data_type"] = a.angle_data ? "angle" : "rate";
+  j["sample_rate_hz"] = a.sample_rate_hz;
+  j["samples"] = a.samples;
+  j["confidence"] = a.confidence;
+  j["confidence_note"] = a.confidence_note;
+  j["chi2_quantiles"] = a.chi2_quantiles;
+  j["units"] = a.si ? kSiUnits : kDisplayUnits;
+  j["channels"] = Json::array();
+  for (const AllanFileChannel& ch : a.channels) {
+    const Unit d = deviation_unit(ch.sensor, a.time_deviation, a.si);
+    const Unit rate = deviation_unit(ch.sensor, false, a.si);
+    Json c;
+    c["column"] = ch.column;
+    c["sensor"] = sensor_name(ch.sensor);
+    c["deviation_unit"] = d.name;
+    c["mean_" + rate.name] = ch.mean * rate.from_si;
+    Json pts = Json::array();
+    for (const AllanFilePoint& p : ch.points) {
+      pts.push_back({{"tau_s", p.tau_s}, {"m", p.m}, {"n", p.n}, {"alpha", p.alpha}, {"noise_id", p.noise_id}, {"edf", p.edf},
+                     {a.estimator + "_" + d.name, p.dev * d.from_si}, {"lo_" + d.name, p.lo * d.from_si},
+                     {"hi_" + d.name, p.hi * d.from_si}});
+    }
+    c["points"] = pts;
+    const TermUnits tu = term_units(ch.sensor, a.si);
+    if (ch.terms) {
+      const AllanFileTerm* t[5] = {&ch.terms->Q, &ch.terms->N, &ch.terms->B, &ch.terms->K, &ch.terms->R};
+      Json terms;
+      for (int i = 0; i < 5; ++i) {
+        terms[tu.name[i]] = {{"value", t[i]->value * tu.from_si[i]}, {"sigma", t[i]->sigma * tu.from_si[i]}, {"at_bound", t[i]->at_bound}};
+      }
+      terms["reduced_chi2"] = ch.terms->reduced_chi2;
+      terms["points"] = ch.terms->points;
+      c["noise_terms"] = terms;
+    } else if (!ch.terms_note.empty()) {
+      c["noise_terms"] = nullptr;
+      c["noise_terms_note"] = ch.terms_note;
+    }
+    if (ch.readouts) {
+      c["slope_readouts"] = {{tu.name[1], number_or_null(ch.readouts->N, tu.from_si[1])},
+                             {tu.name[2], number_or_null(ch.readouts->B, tu.from_si[2])},
+                             {tu.name[3], number_or_null(ch.readouts->K, tu.from_si[3])},
+                             {"tau_at_minimum_s", ch.readouts->tau_at_minimum_s}};
+    }
+    if (ch.averaging) {
+      Json av;
+      av["target_" + rate.name] = ch.averaging->target * rate.from_si;
+      av["measured"] = crossing_json(ch.averaging->measured, rate);
+      if (ch.averaging->has_model) av["model"] = crossing_json(ch.averaging->model, rate);
+      c["averaging_time"] = av;
+    }
+    j["channels"].push_back(c);
+  }
+  return j;
+}
+
+AllanFile allan_file_from_json(const Json& j, const std::string& file) {
+  check_format(j, file, "imualign-allan", 1);
+  const JsonFields top(j, file, "");
+  top.only_keys({"format", "version", "input", "estimator", "data_type", "sample_rate_hz", "samples", "confidence",
+                 "confidence_note", "chi2_quantiles", "units", "channels"});
+  AllanFile a;
+  a.input = top.string("input");
+  a.estimator = top.string("estimator");
+  const std::string type = top.string("data_type");
+  if (type != "rate" && type != "angle") top.fail("data_type", "expected \"rate\" or \"angle\", found \"" + type + "\"");
+  a.angle_data = type == "angle";
+  a.sample_rate_hz = top.number("sample_rate_hz");
+  if (!(a.sample_rate_hz > 0.0)) top.fail("sample_rate_hz", "expected a positive number");
+  a.samples = top.integer("samples", 1, LLONG_MAX);
+  a.confidence = top.number("confidence");
+  a.confidence_note = top.string("confidence_note");
+  a.chi2_quantiles = top.string("chi2_quantiles");
+  const std::string u = top.string("units");
+  if (u != kSiUnits && u != kDisplayUnits) {
+    top.fail("units", std::string("expected \"") + kSiUnits + "\" or \"" + kDisplayUnits + "\", found \"" + u + "\"");
+  }
+  a.si = u == kSiUnits;
+  const Json& channels = top.child("channels");
+  if (!channels.is_array() || channels.empty()) top.fail("channels", "expected a non-empty array of channels");
+  for (std::size_t k = 0; k < channels.size(); ++k) {
+    const std::string where = "channels[" + std::to_string(k) + "]";
+    const JsonFields c(channels[k], file, where);
+    AllanFileChannel ch;
+    ch.column = c.string("column");
+    const std::string sensor = c.string("sensor");
+    if (sensor != "gyro" && sensor != "accel") c.fail("sensor", "expected \"gyro\" or \"accel\", found \"" + sensor + "\"");
+    ch.sensor = sensor == "gyro" ? SensorKind::kGyro : SensorKind::kAccelerometer;
+    const Unit rate = deviation_unit(ch.sensor, false, a.si), tdev = deviation_unit(ch.sensor, true, a.si);
+    const std::string du = c.string("deviation_unit");
+    if (du != rate.name && du != tdev.name) {
+      c.fail("deviation_unit", "expected " + rate.name + " or " + tdev.name + " for a " + sensor + " channel in " +
+                                   (a.si ? "SI" : "display") + " units, found \"" + du + "\"");
+    }
+    const bool is_tdev = du == tdev.name;
+    if (k > 0 && is_tdev != a.time_deviation) c.fail("deviation_unit", "channels mix rate and time deviations");
+    a.time_deviation = is_tdev;
+    const Unit d = is_tdev ? tdev : rate;
+    const TermUnits tu = term_units(ch.sensor, a.si);
+    c.only_keys({"column", "sensor", "deviation_unit", "mean_" + rate.name, "points", "noise_terms", "noise_terms_note",
+                 "slope_readouts", "averaging_time"});
+    ch.mean = c.number("mean_" + rate.name) / rate.from_si;
+    const Json& pts = c.child("points");
+    if (!pts.is_array() || pts.empty()) c.fail("points", "expected a non-empty array of curve points");
+    const std::string dev_key = a.estimator + "_" + d.name;
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      const JsonFields p(pts[i], file, c.path("points") + "[" + std::to_string(i) + "]");
+      p.only_keys({"tau_s", "m", "n", "alpha", "noise_id", "edf", dev_key, "lo_" + d.name, "hi_" + d.name});
+      AllanFilePoint q;
+      q.tau_s = p.number("tau_s");
+      if (!(q.tau_s > 0.0) || (!ch.points.empty() && !(q.tau_s > ch.points.back().tau_s))) {
+        p.fail("tau_s", "expected a positive tau, larger than the previous point's");
+      }
+      q.m = p.integer("m", 1, LLONG_MAX);
+      q.n = p.integer("n", 0, LLONG_MAX);
+      q.alpha = static_cast<int>(p.integer("alpha", -4, 2));
+      q.noise_id = p.string("noise_id");
+      q.edf = p.number("edf");
+      q.dev = p.number(dev_key) / d.from_si;
+      q.lo = p.number("lo_" + d.name) / d.from_si;
+      q.hi = p.number("hi_" + d.name) / d.from_si;
+      ch.points.push_back(q);
+    }
+    if (c.has("noise_terms") && !c.child("noise_terms").is_null()) {
+      const JsonFields t(c.child("noise_terms"), file, c.path("noise_terms"));
+      std::vector<std::string> known(tu.name, tu.name + 5);
+      known.insert(known.end(), {"reduced_chi2", "points"});
+      t.only_keys(known);
+      AllanFileTerms terms;
+      AllanFileTerm* out[5] = {&terms.Q, &terms.N, &terms.B, &terms.K, &terms.R};
+      for (int i = 0; i < 5; ++i) {
+        const JsonFields v(t.child(tu.name[i]), file, t.path(tu.name[i]));
+        v.only_keys({"value", "sigma", "at_bound"});
+        out[i]->value = v.number("value") / tu.from_si[i];
+        out[i]->sigma = v.number("sigma") / tu.from_si[i];
+        out[i]->at_bound = boolean(v, "at_bound");
+        if (out[i]->value < 0.0 || out[i]->sigma < 0.0) v.fail("value", "expected a value and sigma >= 0");
+      }
+      terms.reduced_chi2 = t.number("reduced_chi2");
+      terms.points = t.integer("points", 0, LLONG_MAX);
+      ch.terms = terms;
+    } else if (c.has("noise_terms")) {
+      ch.terms_note = c.string("noise_terms_note");
+    }
+    if (c.has("noise_terms_note") && ch.terms) c.fail("noise_terms_note", "given with fitted noise_terms");
+    if (c.has("slope_readouts")) {
+      const JsonFields r(c.child("slope_readouts"), file, c.path("slope_readouts"));
+      r.only_keys({tu.name[1], tu.name[2], tu.name[3], "tau_at_minimum_s"});
+      const auto opt = [&](int i) -> std::optional<double> {
+        if (r.child(tu.name[i]).is_null()) return std::nullopt;
+        return r.number(tu.name[i]) / tu.from_si[i];
+      };
+      AllanFileReadouts ro;
+      ro.N = opt(1);
+      ro.B = opt(2);
+      ro.K = opt(3);
+      ro.tau_at_minimum_s = r.number("tau_at_minimum_s");
+      ch.readouts = ro;
+    }
+    if (c.has("averaging_time")) {
+      const JsonFields av(c.child("averaging_time"), file, c.path("averaging_time"));
+      av.only_keys({"target_" + rate.name, "measured", "model"});
+      AllanFileAveraging at;
+      at.target = av.number("target_" + rate.name) / rate.from_si;
+      at.measured = crossing_from_json(av, "measured", rate);
+      at.has_model = av.has("model");
+      if (at.has_model) at.model = crossing_from_json(av, "model", rate);
+      ch.averaging = at;
+    }
+    a.channels.push_back(std::move(ch));
+  }
+  return a;
+}
+
+AllanFile read_allan_json(const std::string& path) { return allan_file_from_json(read_json_file(path), path); }
+
+namespace {
+std::optional<double> largest(const AllanFile& a, SensorKind s, AllanFileTerm AllanFileTerms::*term) {
+  std::optional<double> out;
+  for (const AllanFileChannel& c : a.channels) {
+    if (c.sensor != s || !c.terms) continue;
+    const double v = ((*c.terms).*term).value;
+    if (!out || v > *out) out = v;
+  }
+  return out;
+}
+}  // namespace
+
+std::optional<double> largest_noise_density(const AllanFile& a, SensorKind s) {
+  return largest(a, s, &AllanFileTerms::N);
+}
+std::optional<double> largest_random_walk(const AllanFile& a, SensorKind s) {
+  return largest(a, s, &AllanFileTerms::K);
+}
+
+}  // namespace imualign::io
