@@ -13,6 +13,7 @@
 #include "imualign/design/input_file.hpp"
 #include "imualign/design/mount_budget.hpp"
 #include "imualign/io/atomic_file.hpp"
+#include "imualign/io/budget_json.hpp"
 
 namespace imualign::cli {
 namespace {
@@ -116,7 +117,7 @@ int run_budget(const BudgetFlags& f) {
     if (f.input.empty()) throw;
     throw InputError(f.input, 0, 0, std::string(e.what()) + " (from --input and flags)");
   }
-  const io::Json out = design::to_json(b);
+  const io::Json out = io::budget_file_to_json(design::budget_file(b));
   if (!f.out.empty()) io::write_file_atomic(f.out, io::dump(out));
   if (f.json) {
     print_json(out);

@@ -35,7 +35,7 @@ int run_impact(const ImpactFlags& f) {
   if (!f.budget.empty() || !f.misalignment_deg.empty()) {
     const Eigen::Vector3d psi_rad =
         f.budget.empty() ? Eigen::Vector3d(parse_vector3(f.misalignment_deg, "--misalignment-deg") * units::kRadPerDeg)
-                         : design::misalignment_from_budget_json(io::read_json_file(f.budget), f.budget, f.budget_figure);
+                         : design::misalignment_from_budget(io::read_budget_json(f.budget), f.budget, f.budget_figure);
     r = design::evaluate_impact_of_magnitudes(psi_rad, maneuver);
     source = f.budget.empty() ? "--misalignment-deg" : f.budget + " (" + f.budget_figure + ")";
   } else {

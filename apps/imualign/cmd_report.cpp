@@ -8,6 +8,7 @@
 #include "imualign/core/units.hpp"
 #include "imualign/io/allan_json.hpp"
 #include "imualign/io/atomic_file.hpp"
+#include "imualign/io/budget_json.hpp"
 #include "imualign/io/calibration_file.hpp"
 #include "imualign/io/json.hpp"
 #include "imualign/io/sha256.hpp"
@@ -36,7 +37,7 @@ int run_report(const ReportFlags& f) {
     const bool v3 = j.contains("gyro") && j["gyro"].is_object();
     if (v3 || !j.contains("accelerometer")) report::add_segment_residuals_from_json(*data.calibration, v3 ? j["gyro"] : j, f.calibration);
   }
-  if (!f.budget.empty()) data.budget = report::budget_section_from_json(add_input("budget", f.budget), f.budget);
+  if (!f.budget.empty()) data.budget = report::budget_section(io::budget_file_from_json(add_input("budget", f.budget), f.budget));
   if (!f.allan.empty()) data.allan = report::allan_channels(io::allan_file_from_json(add_input("allan", f.allan), f.allan), f.allan);
   if (!std::isnan(f.axis_to_frame_limit_deg)) data.limits.axis_to_frame_rad = units::deg_to_rad(f.axis_to_frame_limit_deg);
   if (!std::isnan(f.axis_to_axis_limit_deg)) data.limits.axis_to_axis_rad = units::deg_to_rad(f.axis_to_axis_limit_deg);

@@ -59,28 +59,26 @@ Impact evaluate_impact_of_magnitudes(const Eigen::Vector3d& misalignment_rad, co
   return r;
 }
 
-Eigen::Vector3d misalignment_from_budget_json(const io::Json& budget, const std::string& file, const std::string& figure) {
-  io::check_format(budget, file, "imualign-budget", 1);
-  const io::JsonFields top(budget, file, "");
-  const io::JsonFields gyros(top.child("gyros"), file, "gyros");
-  const char* names[3] = {"x", "y", "z"};
+Eigen::Vector3d misalignment_from_budget(const io::BudgetFile& budget, const std::string& file, const std::string& figure) {
   Eigen::Vector3d out;
   for (int i = 0; i < 3; ++i) {
-    const io::JsonFields g(gyros.child(names[i]), file, gyros.path(names[i]));
-    if (figure == "worst_case" || figure == "rss") {
-      out(i) = g.number(figure + "_deg");
-      continue;
+    const io::BudgetFileGyro& g = budget.gyros[i];
+    if (figure == "worst_case") {
+      out(i) = g.worst_case_rad;
+    } else if (figure == "rss") {
+      out(i) = g.rss_rad;
+    } else {
+      std::size_t k = 0;
+      while (k < budget.percentiles.size() && io::percentile_key(budget.percentiles[k]) != figure) ++k;
+      if (k == budget.percentiles.size()) {
+        std::string known = "worst_case, rss";
+        for (double level : budget.percentiles) known += ", " + io::percentile_key(level);
+        throw InputError(file, 0, 0, "budget figure '" + figure + "' is not in the file; it holds " + known);
+      }
+      out(i) = g.monte_carlo_total.percentile_rad[k];
     }
-    const io::JsonFields mc(g.child("monte_carlo_total"), file, g.path("monte_carlo_total"));
-    const io::JsonFields p(mc.child("percentiles_deg"), file, mc.path("percentiles_deg"));
-    if (!p.has(figure)) {
-      std::string known = "worst_case, rss";
-      for (auto it = mc.child("percentiles_deg").begin(); it != mc.child("percentiles_deg").end(); ++it) known += ", " + it.key();
-      throw InputError(file, 0, 0, "budget figure '" + figure + "' is not in the file; it holds " + known);
-    }
-    out(i) = p.number(figure);
   }
-  return out * units::kRadPerDeg;
+  return out;
 }
 
 }  // namespace imualign::design

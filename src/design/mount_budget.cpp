@@ -221,15 +221,8 @@ double whole_number(const io::JsonFields& f, const std::string& key, double fall
   return v;
 }
 
-io::Json distribution_to_json(const AngleDistribution& d, const std::vector<double>& levels) {
-  io::Json p = io::Json::object();
-  for (std::size_t i = 0; i < levels.size(); ++i) {
-    std::ostringstream key;
-    key << 'p' << levels[i];
-    p[key.str()] = units::rad_to_deg(d.percentile_rad[i]);
-  }
-  return {{"percentiles_deg", p}, {"mean_deg", units::rad_to_deg(d.mean_rad)}, {"max_deg", units::rad_to_deg(d.max_rad)},
-          {"histogram_counts", d.histogram}};
+io::BudgetFileDistribution distribution_file(const AngleDistribution& d) {
+  return {d.percentile_rad, d.mean_rad, d.max_rad, std::vector<std::uint64_t>(d.histogram.begin(), d.histogram.end())};
 }
 
 }  // namespace
@@ -262,53 +255,43 @@ void mount_inputs_from_json(const io::Json& j, const std::string& file, MountGeo
   o.histogram_bins = static_cast<int>(whole_number(f, "histogram_bins", o.histogram_bins, 1));
 }
 
-io::Json to_json(const MountBudget& b) {
+io::BudgetFile budget_file(const MountBudget& b) {
   const MountGeometry& g = b.geometry;
-  const auto deg = [](double rad) { return units::rad_to_deg(rad); };
-  io::Json j;
-  j["format"] = "imualign-budget";
-  j["version"] = 1;
-  j["inputs"] = {{"package_width_mm", g.package_width_m * kMmPerM},
-                 {"package_length_mm", g.package_length_m * kMmPerM},
-                 {"shelf_width_mm", g.shelf_width_m * kMmPerM},
-                 {"shelf_length_mm", g.shelf_length_m * kMmPerM},
-                 {"shelf_height_tolerance_mm", g.shelf_height_tolerance_m * kMmPerM},
-                 {"hole_diameter_mm", g.hole_diameter_m * kMmPerM},
-                 {"screw_diameter_mm", g.screw_diameter_m * kMmPerM},
-                 {"hole_spacing_x_mm", g.hole_spacing_x_m * kMmPerM},
-                 {"hole_spacing_y_mm", g.hole_spacing_y_m * kMmPerM},
-                 {"imu_axis_to_frame_deg", deg(g.imu_axis_to_frame_rad)},
-                 {"imu_axis_to_axis_deg", deg(g.imu_axis_to_axis_rad)}};
-  j["article"] = {{"psi_x_deg", deg(b.article.psi_x_rad)},
-                  {"psi_y_deg", deg(b.article.psi_y_rad)},
-                  {"psi_z_deg", deg(b.article.psi_z_rad)},
-                  {"rotation_radius_mm", b.article.rotation_radius_m * kMmPerM},
-                  {"psi_sys_deg", deg(b.article.psi_sys_rad)},
-                  {"psi_total_deg", deg(b.article.psi_total_rad)}};
-  io::Json gyros = io::Json::object();
-  const char* names[3] = {"x", "y", "z"};
+  io::BudgetFile f;
+  f.package_width_m = g.package_width_m;
+  f.package_length_m = g.package_length_m;
+  f.shelf_width_m = g.shelf_width_m;
+  f.shelf_length_m = g.shelf_length_m;
+  f.shelf_height_tolerance_m = g.shelf_height_tolerance_m;
+  f.hole_diameter_m = g.hole_diameter_m;
+  f.screw_diameter_m = g.screw_diameter_m;
+  f.hole_spacing_x_m = g.hole_spacing_x_m;
+  f.hole_spacing_y_m = g.hole_spacing_y_m;
+  f.imu_axis_to_frame_rad = g.imu_axis_to_frame_rad;
+  f.imu_axis_to_axis_rad = g.imu_axis_to_axis_rad;
+  f.psi_x_rad = b.article.psi_x_rad;
+  f.psi_y_rad = b.article.psi_y_rad;
+  f.psi_z_rad = b.article.psi_z_rad;
+  f.rotation_radius_m = b.article.rotation_radius_m;
+  f.psi_sys_rad = b.article.psi_sys_rad;
+  f.psi_total_rad = b.article.psi_total_rad;
   for (int i = 0; i < 3; ++i) {
     const GyroMisalignment& m = b.gyro[i];
-    gyros[names[i]] = {{"mount_worst_deg", deg(m.mount_worst_rad)},
-                       {"worst_case_deg", deg(m.worst_case_rad)},
-                       {"rss_deg", deg(m.rss_rad)},
-                       {"monte_carlo_mount", distribution_to_json(m.mount, b.options.percentiles)},
-                       {"monte_carlo_total", distribution_to_json(m.total, b.options.percentiles)}};
+    f.gyros[i] = {m.mount_worst_rad, m.worst_case_rad, m.rss_rad, distribution_file(m.mount), distribution_file(m.total)};
   }
-  j["gyros"] = gyros;
-  j["any_gyro_total"] = distribution_to_json(b.any_gyro_total, b.options.percentiles);
-  j["monte_carlo"] = {{"distribution", distribution_name(b.options.distribution)},
-                      {"normal_sigmas_per_tolerance", b.options.normal_sigmas_per_tolerance},
-                      {"samples", b.options.samples},
-                      {"seed", b.options.seed},
-                      {"histogram_bin_width_deg", deg(b.histogram_bin_width_rad)},
-                      {"histogram_bins", b.options.histogram_bins}};
-  j["imu_axis_to_axis_floor_deg"] = deg(b.imu_axis_to_axis_floor_rad);
-  j["notes"] = io::Json::array(
-      {"x gyro sees hypot(delta_y, delta_z) of the mount rotation vector; W along x, L along y",
-       "worst_case adds the IMU axis-to-frame figure to the mount's worst tilt; rss combines them by (E1)",
-       "imu_axis_to_axis_floor_deg remains after an alignment that corrects only a rigid rotation"});
-  return j;
+  f.any_gyro_total = distribution_file(b.any_gyro_total);
+  f.distribution = distribution_name(b.options.distribution);
+  f.normal_sigmas_per_tolerance = b.options.normal_sigmas_per_tolerance;
+  f.samples = b.options.samples;
+  f.seed = b.options.seed;
+  f.histogram_bin_width_rad = b.histogram_bin_width_rad;
+  f.histogram_bins = b.options.histogram_bins;
+  f.percentiles = b.options.percentiles;
+  f.imu_axis_to_axis_floor_rad = b.imu_axis_to_axis_floor_rad;
+  f.notes = {"x gyro sees hypot(delta_y, delta_z) of the mount rotation vector; W along x, L along y",
+             "worst_case adds the IMU axis-to-frame figure to the mount's worst tilt; rss combines them by (E1)",
+             "imu_axis_to_axis_floor_deg remains after an alignment that corrects only a rigid rotation"};
+  return f;
 }
 
 }  // namespace imualign::design

@@ -365,13 +365,6 @@ std::string budget_html(const BudgetSection& b) {
   return o.str();
 }
 
-std::vector<std::size_t> counts(const io::Json& j, const std::string& file, const std::string& where) {
-  if (!j.is_array()) throw InputError(file, 0, 0, where + ": expected an array of counts");
-  std::vector<std::size_t> out;
-  for (const auto& v : j) out.push_back(v.get<std::size_t>());
-  return out;
-}
-
 }  // namespace
 
 double model_deviation(const NoiseTermValues& t, double tau_s) {
@@ -483,26 +476,21 @@ BudgetSection budget_section(const design::MountBudget& m) {
   return b;
 }
 
-BudgetSection budget_section_from_json(const io::Json& j, const std::string& file) {
-  io::check_format(j, file, "imualign-budget", 1);
-  const io::JsonFields f(j, file, "");
+BudgetSection budget_section(const io::BudgetFile& f) {
   BudgetSection b;
-  const io::JsonFields mc(f.child("monte_carlo"), file, "monte_carlo");
-  b.bin_width_rad = units::deg_to_rad(mc.number("histogram_bin_width_deg"));
-  b.samples = static_cast<std::size_t>(mc.number("samples"));
-  const io::JsonFields any(f.child("any_gyro_total"), file, "any_gyro_total");
-  b.any_gyro_counts = counts(any.child("histogram_counts"), file, "any_gyro_total.histogram_counts");
-  for (const auto& [name, v] : any.child("percentiles_deg").items()) b.any_gyro_percentiles_rad.emplace_back(name, units::deg_to_rad(v.get<double>()));
-  const io::JsonFields gyros(f.child("gyros"), file, "gyros");
-  for (int g = 0; g < 3; ++g) {
-    const io::JsonFields gf(gyros.child(kAxisName[g]), file, std::string("gyros.") + kAxisName[g]);
-    b.worst_case_rad[g] = units::deg_to_rad(gf.number("worst_case_deg"));
-    b.rss_rad[g] = units::deg_to_rad(gf.number("rss_deg"));
-    const io::JsonFields t(gf.child("monte_carlo_total"), file, std::string("gyros.") + kAxisName[g] + ".monte_carlo_total");
-    b.gyro_counts[g] = counts(t.child("histogram_counts"), file, "histogram_counts");
+  b.bin_width_rad = f.histogram_bin_width_rad;
+  b.samples = static_cast<std::size_t>(f.samples);
+  const auto counts = [](const std::vector<std::uint64_t>& c) { return std::vector<std::size_t>(c.begin(), c.end()); };
+  b.any_gyro_counts = counts(f.any_gyro_total.histogram_counts);
+  for (std::size_t i = 0; i < f.percentiles.size(); ++i) {
+    b.any_gyro_percentiles_rad.emplace_back(io::percentile_key(f.percentiles[i]), f.any_gyro_total.percentile_rad[i]);
   }
-  const io::JsonFields art(f.child("article"), file, "article");
-  b.psi_total_rad = units::deg_to_rad(art.number("psi_total_deg"));
+  for (int g = 0; g < 3; ++g) {
+    b.worst_case_rad[g] = f.gyros[g].worst_case_rad;
+    b.rss_rad[g] = f.gyros[g].rss_rad;
+    b.gyro_counts[g] = counts(f.gyros[g].monte_carlo_total.histogram_counts);
+  }
+  b.psi_total_rad = f.psi_total_rad;
   return b;
 }
 

@@ -130,7 +130,7 @@ TEST(MountBudget, HistogramCountsEveryDraw) {
     EXPECT_EQ(sum, o.samples);
   }
   EXPECT_GT(b.any_gyro_total.histogram.back(), 0u);  // the range ends at the largest draw
-  const io::Json j = to_json(b);
+  const io::Json j = io::budget_file_to_json(budget_file(b));
   EXPECT_EQ(j["any_gyro_total"]["histogram_counts"].size(), 17u);
   EXPECT_NEAR(j["article"]["psi_z_deg"].get<double>(), 0.837, 0.0005);
 }

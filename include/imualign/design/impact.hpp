@@ -10,6 +10,7 @@
 #include <Eigen/Core>
 #include <string>
 
+#include "imualign/io/budget_json.hpp"
 #include "imualign/io/json.hpp"
 
 namespace imualign::design {
@@ -47,9 +48,9 @@ Impact evaluate_impact(const Eigen::Matrix3d& M, const Maneuver& maneuver);
 // keeps its sign as for a matrix (error = reported - motion); cross_axis_error stays zero.
 Impact evaluate_impact_of_magnitudes(const Eigen::Vector3d& misalignment_rad, const Maneuver& maneuver);
 
-// Each gyro's misalignment from an `imualign budget` JSON result: figure is "worst_case",
-// "rss", or a Monte Carlo percentile of the total such as "p99". Throws InputError naming
-// the file and the figures it holds.
-Eigen::Vector3d misalignment_from_budget_json(const io::Json& budget, const std::string& file, const std::string& figure);
+// Each gyro's misalignment from an `imualign budget` result (io::read_budget_json): figure is
+// "worst_case", "rss", or a Monte Carlo percentile of the total such as "p99". Throws
+// InputError naming the file and the figures it holds.
+Eigen::Vector3d misalignment_from_budget(const io::BudgetFile& budget, const std::string& file, const std::string& figure);
 
 }  // namespace imualign::design

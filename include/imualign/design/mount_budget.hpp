@@ -21,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "imualign/io/budget_json.hpp"
 #include "imualign/io/json.hpp"
 
 namespace imualign::design {
@@ -108,7 +109,8 @@ MountBudget compute_mount_budget(const MountGeometry& g, const MountBudgetOption
 // JSON or TOML file. Unknown keys and unknown units are errors naming the file and key.
 void mount_inputs_from_json(const io::Json& j, const std::string& file, MountGeometry& g, MountBudgetOptions& options);
 
-// Result as JSON (mm, deg), "format": "imualign-budget". `imualign impact --budget` reads it.
-io::Json to_json(const MountBudget& b);
+// The result in the budget file's struct (io/budget_json.hpp, "imualign-budget"), written
+// by io::budget_file_to_json, read back by io::read_budget_json (impact --budget, report --budget).
+io::BudgetFile budget_file(const MountBudget& b);
 
 }  // namespace imualign::design

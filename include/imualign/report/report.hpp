@@ -116,7 +116,7 @@ CalibrationSection calibration_section(const calib::RateTableResult& result);
 // "chi2", "dof"); nothing for files without them.
 void add_segment_residuals_from_json(CalibrationSection& section, const io::Json& calibration, const std::string& file);
 BudgetSection budget_section(const design::MountBudget& budget);
-BudgetSection budget_section_from_json(const io::Json& budget, const std::string& file);
+BudgetSection budget_section(const io::BudgetFile& budget);  // from io::read_budget_json
 // Gyro channels of an allan result file (io::read_allan_json, "imualign-allan" version 1,
 // display or --si units); accelerometer channels are skipped (the plot is in deg/h). `file`
 // names it in errors: no gyro channel, or an angle deviation (tdev) instead of a rate one.
