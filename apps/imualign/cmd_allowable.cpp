@@ -22,9 +22,6 @@ struct AllowableFlags {
   bool json = false;
 };
 
-// Degrees, or null for "no bound" (+infinity).
-io::Json bound_deg(double rad) { return std::isinf(rad) ? io::Json(nullptr) : io::Json(units::rad_to_deg(rad)); }
-
 std::string bound_text(double rad) {
   if (std::isinf(rad)) return "no limit";
   char buf[32];
@@ -47,32 +44,7 @@ int run_allowable(const AllowableFlags& f) {
   const design::Allowable a = design::allowable_misalignment(maneuver, limit_file * units::kRadPerDeg);
   const char* names[3] = {"x", "y", "z"};
   if (f.json) {
-    io::Json j;
-    j["format"] = "imualign-allowable";
-    j["version"] = 1;
-    const std::string u = std::string("_") + maneuver_unit(maneuver);
-    j["maneuver"] = {{"kind", rate ? "rate" : "angle"},
-                     {"motion_global" + u, io::to_json(Eigen::Vector3d(maneuver.motion() * units::kDegPerRad))}};
-    j["error_limit" + u] = io::Json::array();  // null = no limit (inf on the command line)
-    for (int i = 0; i < 3; ++i) {
-      j["error_limit" + u].push_back(std::isinf(limit_file(i)) ? io::Json(nullptr) : io::Json(limit_file(i)));
-    }
-    io::Json cross = io::Json::object(), on = io::Json::object(), any = io::Json::object(), comb = io::Json::object();
-    for (int i = 0; i < 3; ++i) {
-      for (int k = 0; k < 3; ++k) {
-        if (k != i) cross[std::string("phi_") + names[i] + names[k]] = bound_deg(a.cross_axis_rad(i, k));
-      }
-      on[std::string("psi_") + names[i]] = bound_deg(a.on_axis_rad(i));
-      any[names[i]] = bound_deg(a.any_direction_rad(i));
-      comb[names[i]] = bound_deg(a.combined_rad(i));
-    }
-    j["cross_axis_deg"] = cross;
-    j["on_axis_deg"] = on;
-    j["any_direction_deg"] = any;
-    j["combined_deg"] = comb;
-    j["combined_all_deg"] = bound_deg(a.combined_all_rad);
-    j["notes"] = io::Json::array({"null: the term cannot reach the limit at any angle",
-                                  "each single term assumes all other terms are zero; combined: all act at once, worst signs"});
+    const io::Json j = io::allowable_file_to_json(design::allowable_file(a, maneuver, limit_file * units::kRadPerDeg));
     print_json(j);
     return 0;
   }

@@ -61,22 +61,7 @@ int run_impact(const ImpactFlags& f) {
   const double to_file = units::kDegPerRad;  // rad -> deg, rad/s -> deg/s
   const Eigen::Vector3d& motion = maneuver.motion();
   if (f.json) {
-    const std::string u = std::string("_") + unit;
-    io::Json j;
-    j["format"] = "imualign-impact";
-    j["version"] = 1;
-    j["misalignment_source"] = source;
-    j["maneuver"] = {{"kind", maneuver.kind == design::ManeuverKind::kRate ? "rate" : "angle"},
-                     {std::string("motion_global") + u, io::to_json(Eigen::Vector3d(motion * to_file))}};
-    j["worst_over_direction"] = r.worst_over_direction;
-    j[std::string("reported") + u] = io::to_json(Eigen::Vector3d(r.reported * to_file));
-    j[std::string("error") + u] = io::to_json(Eigen::Vector3d(r.error * to_file));
-    j[std::string("on_axis_error") + u] = io::to_json(Eigen::Vector3d(r.on_axis_error * to_file));
-    j[std::string("cross_axis_error") + u] = io::to_json(Eigen::Matrix3d(r.cross_axis_error * to_file));
-    j[std::string("cross_axis_total") + u] = io::to_json(Eigen::Vector3d(r.cross_axis_total * to_file));
-    if (maneuver.kind == design::ManeuverKind::kAngle) {
-      j["note"] = "angles integrate this way only while the rotation axis stays fixed (E11-E13)";
-    }
+    const io::Json j = io::impact_file_to_json(design::impact_file(r, maneuver, source));
     print_json(j);
     return 0;
   }

@@ -13,6 +13,7 @@
 #include "imualign/design/planner.hpp"
 #include "imualign/io/atomic_file.hpp"
 #include "imualign/io/json.hpp"
+#include "imualign/io/plan_json.hpp"
 #include "imualign/io/model_json.hpp"
 #include "imualign/io/schedule_file.hpp"
 
@@ -55,12 +56,6 @@ design::GyroNoise noise_from_flags(const PlanFlags& f) {
   return n;
 }
 
-io::Json angles_json(const std::vector<double>& rad) {
-  io::Json j = io::Json::object();
-  for (std::size_t k = 0; k < rad.size(); ++k) j[design::angle_names()[k] + "_deg"] = units::rad_to_deg(rad[k]);
-  return j;
-}
-
 int run_plan(const PlanFlags& f) {
   const design::GyroNoise noise = noise_from_flags(f);
   design::PlanOptions o;
@@ -88,33 +83,7 @@ int run_plan(const PlanFlags& f) {
 
   const std::vector<double> predicted = design::angle_values(p.prediction.estimate.sigma_decomposition);
   if (f.json) {
-    io::Json j;
-    j["format"] = "imualign-plan";
-    j["version"] = 1;
-    j["inputs"] = {{"table_rate_dps", f.table_rate_dps}, {"alignment_target_deg", f.target_deg}, {"noise_margin", f.margin},
-                   {"noise_source", noise.from_terms ? std::string("terms") : noise.curve.source},
-                   {"method", calib::method_name(o.calibration.method)}};
-    j["required_noise_dps"] = units::rad_s_to_dps(p.required_noise_rad_s);
-    j["required_noise_deg_h"] = units::rad_s_to_deg_h(p.required_noise_rad_s);
-    j["averaging_time_s"] = p.averaging_time_s;
-    j["dwell_s"] = p.dwell_s;
-    j["allan_deviation_at_dwell_deg_h"] = units::rad_s_to_deg_h(p.adev_at_dwell_rad_s);
-    j["steps"] = p.schedule.steps.size();
-    j["total_test_time_s"] = p.total_time_s;
-    j["schedule"] = io::schedule_to_json(p.schedule);
-    j["predicted_sigma_M"] = io::to_json(p.prediction.estimate.sigma_M);
-    j["predicted_sigma_bias_deg_h"] = io::to_json(Eigen::Vector3d(p.prediction.estimate.sigma_bias_si * units::rad_s_to_deg_h(1.0)));
-    j["predicted_sigma"] = angles_json(predicted);
-    if (f.verify > 0) {
-      j["verify"] = {{"runs", v.runs},
-                     {"seeds", "1.." + std::to_string(v.runs)},
-                     {"observed_sigma_M", io::to_json(v.observed_sigma_M)},
-                     {"observed_sigma", angles_json(v.observed_sigma_angle_rad)},
-                     {"worst_angle", v.worst_angle},
-                     {"worst_ratio_observed_predicted", v.worst_ratio}};
-    }
-    j["notes"] = p.prediction.estimate.notes;
-    print_json(j);
+    print_json(io::plan_file_to_json(design::plan_file(p, noise, f.verify > 0 ? &v : nullptr)));
     return 0;
   }
   std::printf("Required rms noise of each averaged reading: %.5f deg/s = %.2f deg/h\n", units::rad_s_to_dps(p.required_noise_rad_s),

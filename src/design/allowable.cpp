@@ -63,4 +63,19 @@ Allowable allowable_misalignment(const Maneuver& maneuver, const Eigen::Vector3d
   return r;
 }
 
+io::AllowableFile allowable_file(const Allowable& a, const Maneuver& maneuver, const Eigen::Vector3d& error_limit) {
+  io::AllowableFile f;
+  f.angle = maneuver.kind == ManeuverKind::kAngle;
+  f.motion_global = maneuver.motion();
+  f.error_limit = error_limit;
+  f.cross_axis_rad = a.cross_axis_rad;
+  f.on_axis_rad = a.on_axis_rad;
+  f.any_direction_rad = a.any_direction_rad;
+  f.combined_rad = a.combined_rad;
+  f.combined_all_rad = a.combined_all_rad;
+  f.notes = {"null: the term cannot reach the limit at any angle",
+             "each single term assumes all other terms are zero; combined: all act at once, worst signs"};
+  return f;
+}
+
 }  // namespace imualign::design

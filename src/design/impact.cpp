@@ -81,4 +81,19 @@ Eigen::Vector3d misalignment_from_budget(const io::BudgetFile& budget, const std
   return out;
 }
 
+io::ImpactFile impact_file(const Impact& r, const Maneuver& maneuver, const std::string& misalignment_source) {
+  io::ImpactFile f;
+  f.misalignment_source = misalignment_source;
+  f.angle = maneuver.kind == ManeuverKind::kAngle;
+  f.motion_global = maneuver.motion();
+  f.worst_over_direction = r.worst_over_direction;
+  f.reported = r.reported;
+  f.error = r.error;
+  f.on_axis_error = r.on_axis_error;
+  f.cross_axis_error = r.cross_axis_error;
+  f.cross_axis_total = r.cross_axis_total;
+  if (f.angle) f.note = "angles integrate this way only while the rotation axis stays fixed (E11-E13)";
+  return f;
+}
+
 }  // namespace imualign::design

@@ -342,4 +342,41 @@ Verification verify_plan(const Plan& plan, const GyroNoise& noise, int runs, con
   return v;
 }
 
+namespace {
+io::PlanAngles named_angles(const std::vector<double>& rad) {
+  io::PlanAngles out;
+  for (std::size_t k = 0; k < rad.size(); ++k) out.emplace_back(angle_names()[k], rad[k]);
+  return out;
+}
+}  // namespace
+
+io::PlanFile plan_file(const Plan& p, const GyroNoise& noise, const Verification* v) {
+  io::PlanFile f;
+  f.table_rate_rad_s = p.options.table_rate_rad_s;
+  f.alignment_target_rad = p.options.alignment_target_rad;
+  f.noise_margin = p.options.noise_margin;
+  f.noise_source = noise.from_terms ? std::string("terms") : noise.curve.source;
+  f.method = calib::method_name(p.options.calibration.method);
+  f.required_noise_rad_s = p.required_noise_rad_s;
+  f.averaging_time_s = p.averaging_time_s;
+  f.dwell_s = p.dwell_s;
+  f.allan_deviation_at_dwell_rad_s = p.adev_at_dwell_rad_s;
+  f.total_test_time_s = p.total_time_s;
+  f.schedule = p.schedule;
+  f.predicted_sigma_M = p.prediction.estimate.sigma_M;
+  f.predicted_sigma_bias_rad_s = p.prediction.estimate.sigma_bias_si;
+  f.predicted_sigma_rad = named_angles(angle_values(p.prediction.estimate.sigma_decomposition));
+  if (v != nullptr) {
+    io::PlanFileVerify out;
+    out.runs = v->runs;
+    out.observed_sigma_M = v->observed_sigma_M;
+    out.observed_sigma_rad = named_angles(v->observed_sigma_angle_rad);
+    out.worst_angle = v->worst_angle;
+    out.worst_ratio_observed_predicted = v->worst_ratio;
+    f.verify = out;
+  }
+  f.notes = p.prediction.estimate.notes;
+  return f;
+}
+
 }  // namespace imualign::design

@@ -17,6 +17,8 @@ target_sources(imualign_io PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/kalibr_imu.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/allan_json.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/budget_json.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/maneuver_json.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/plan_json.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/imu_tk.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/imucal.cpp
 )

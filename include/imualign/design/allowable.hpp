@@ -35,4 +35,8 @@ Allowable allowable_misalignment(const Maneuver& maneuver, const Eigen::Vector3d
 // +infinity when A + B <= e. Closed form, then Newton steps on the cancellation-free form.
 double largest_angle_within(double A, double B, double e);
 
+// The result in the allowable file's struct (io/maneuver_json.hpp, "imualign-allowable"),
+// with the limits it was computed for (the maneuver's SI unit, +inf = no limit) and its notes.
+io::AllowableFile allowable_file(const Allowable& allowable, const Maneuver& maneuver, const Eigen::Vector3d& error_limit);
+
 }  // namespace imualign::design

@@ -12,6 +12,7 @@
 
 #include "imualign/io/budget_json.hpp"
 #include "imualign/io/json.hpp"
+#include "imualign/io/maneuver_json.hpp"
 
 namespace imualign::design {
 
@@ -52,5 +53,9 @@ Impact evaluate_impact_of_magnitudes(const Eigen::Vector3d& misalignment_rad, co
 // "worst_case", "rss", or a Monte Carlo percentile of the total such as "p99". Throws
 // InputError naming the file and the figures it holds.
 Eigen::Vector3d misalignment_from_budget(const io::BudgetFile& budget, const std::string& file, const std::string& figure);
+
+// The result in the impact file's struct (io/maneuver_json.hpp, "imualign-impact"), with
+// the misalignment's source (a flag or a file name) and, for angles, the fixed-axis note.
+io::ImpactFile impact_file(const Impact& impact, const Maneuver& maneuver, const std::string& misalignment_source);
 
 }  // namespace imualign::design

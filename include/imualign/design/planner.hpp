@@ -23,6 +23,7 @@
 
 #include "imualign/calib/rate_table.hpp"
 #include "imualign/calib/segment_noise.hpp"
+#include "imualign/io/plan_json.hpp"
 #include "imualign/sim/gyro_noise.hpp"
 #include "imualign/sim/schedule.hpp"
 
@@ -119,5 +120,9 @@ struct Verification {
 // simulated: std::invalid_argument), calibrates each, and compares. progress(k) after run k.
 Verification verify_plan(const Plan& plan, const GyroNoise& noise, int runs,
                          const std::function<void(int)>& progress = {});
+
+// The plan in the plan file's struct (io/plan_json.hpp, "imualign-plan"); `verification`
+// when --verify ran (nullptr otherwise).
+io::PlanFile plan_file(const Plan& plan, const GyroNoise& noise, const Verification* verification = nullptr);
 
 }  // namespace imualign::design
