@@ -18,13 +18,6 @@
 namespace imualign::design {
 namespace {
 
-// Factor to rad/s for a deviation column named with a rate unit of the column-unit table
-// (io/column_units.hpp), or 0 if it has none.
-double deviation_unit_to_rad_s(const std::string& name) {
-  const io::ColumnName c = io::classify_column(name);
-  return c.unit != nullptr && c.unit->quantity == io::Quantity::kAngularRate ? c.unit->to_si : 0.0;
-}
-
 std::string format_deg_h(double rad_s) {
   std::ostringstream s;
   s.precision(4);
@@ -33,71 +26,6 @@ std::string format_deg_h(double rad_s) {
 }
 
 }  // namespace
-
-AllanCurve read_allan_curve_csv(const std::string& path, const std::vector<std::string>& columns) {
-  io::LineReader reader(path);
-  AllanCurve c;
-  c.source = path;
-  std::string_view line;
-  std::vector<std::string_view> fields;
-  std::vector<std::size_t> offsets;
-  std::vector<std::string> header;
-  while (reader.next(line)) {
-    if (line.empty() || line[0] == '#') continue;
-    io::split_fields(line, fields, offsets);
-    header.assign(fields.begin(), fields.end());
-    break;
-  }
-  const std::size_t header_line = reader.line_number();
-  if (header.empty()) throw InputError(path, header_line, 0, "empty file: expected a header like 'tau_s,oadev_deg_h'");
-  const auto tau_it = std::find(header.begin(), header.end(), "tau_s");
-  if (tau_it == header.end()) throw InputError(path, header_line, 0, "no column 'tau_s' (cluster time, s) in the header");
-  const std::size_t tau_col = static_cast<std::size_t>(tau_it - header.begin());
-  std::vector<std::size_t> dev_cols;
-  std::ostringstream candidates;
-  for (std::size_t i = 0; i < header.size(); ++i) {
-    const bool wanted = columns.empty() ? deviation_unit_to_rad_s(header[i]) > 0.0
-                                        : std::find(columns.begin(), columns.end(), header[i]) != columns.end();
-    if (wanted) {
-      dev_cols.push_back(i);
-      candidates << (dev_cols.size() > 1 ? ", " : "") << header[i];
-    }
-  }
-  for (const std::string& want : columns) {
-    if (std::find(header.begin(), header.end(), want) == header.end()) {
-      throw InputError(path, header_line, 0, "no column '" + want + "' in the header");
-    }
-    if (deviation_unit_to_rad_s(want) == 0.0) {
-      throw InputError(path, header_line, 0, "column '" + want + "': unknown unit; the name must end in _deg_h, _deg_s, _dps or _rad_s");
-    }
-  }
-  if (dev_cols.empty()) {
-    throw InputError(path, header_line, 0, "no deviation column: expected a name ending in _deg_h, _deg_s, _dps or _rad_s");
-  }
-  if (columns.empty() && dev_cols.size() > 1) {
-    throw InputError(path, header_line, 0, "several deviation columns (" + candidates.str() + "): choose with --allan-column");
-  }
-  while (reader.next(line)) {
-    if (line.empty() || line[0] == '#') continue;
-    const std::size_t ln = reader.line_number();
-    io::split_fields(line, fields, offsets);
-    if (fields.size() != header.size()) throw InputError(path, ln, 0, "expected as many fields as the header");
-    const double tau = io::parse_finite(fields[tau_col], path, ln, offsets[tau_col] + 1, "tau_s");
-    double dev = 0.0;
-    for (std::size_t col : dev_cols) {
-      dev = std::max(dev, io::parse_finite(fields[col], path, ln, offsets[col] + 1, header[col]) *
-                              deviation_unit_to_rad_s(header[col]));
-    }
-    if (!(tau > 0.0) || (!c.tau_s.empty() && !(tau > c.tau_s.back()))) {
-      throw InputError(path, ln, offsets[tau_col] + 1, "tau_s must be positive and increase from row to row");
-    }
-    if (!(dev > 0.0)) throw InputError(path, ln, 0, "the deviation must be positive");
-    c.tau_s.push_back(tau);
-    c.adev_rad_s.push_back(dev);
-  }
-  if (c.tau_s.size() < 2) throw InputError(path, reader.line_number(), 0, "need at least two rows of tau_s and deviation");
-  return c;
-}
 
 calib::SegmentNoiseFit GyroNoise::terms_fit() const {
   return calib::noise_fit_from_terms(0.0, arw_rad_rts, bias_instability_rad_s, rrw_rad_s_rts);  // docs/math.md E54

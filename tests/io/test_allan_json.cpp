@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "imualign/core/errors.hpp"
@@ -240,5 +241,31 @@ TEST(AllanJson, RefusesWrongFormatVersionUnknownKeysAndBadUnits) {
     ADD_FAILURE() << "1e999 accepted";
   } catch (const InputError& e) {
     EXPECT_THAT(e.what(), HasSubstr("allan.json: invalid JSON: number overflow parsing '1e999'"));
+  }
+}
+
+TEST(AllanJson, CurveCsvReadsBackThroughThePlannersReader) {
+  // allan --out -> plan --allan-csv: the gyro column of the written curve, back in rad/s.
+  for (bool si : {false, true}) {
+    const io::AllanFile a = sample(si, false);
+    const std::string dir = ::testing::TempDir();
+    const std::string path = dir + (si ? "/allan_curve_si.csv" : "/allan_curve_display.csv");
+    {
+      std::FILE* f = std::fopen(path.c_str(), "w");
+      ASSERT_NE(f, nullptr);
+      const std::string text = io::allan_curve_csv(a);
+      std::fwrite(text.data(), 1, text.size(), f);
+      std::fclose(f);
+    }
+    const std::string column = si ? "gyro_x_oadev_rad_s" : "gyro_x_oadev_deg_h";
+    const io::AllanCurveTable c = io::read_allan_curve_csv(path, {column});
+    ASSERT_EQ(c.tau_s.size(), a.channels[0].points.size());
+    for (std::size_t i = 0; i < c.tau_s.size(); ++i) {
+      EXPECT_EQ(c.tau_s[i], a.channels[0].points[i].tau_s);
+      // 9 significant digits on file: within half a unit of the 9th, 5e-9 relative.
+      EXPECT_NEAR(c.adev_rad_s[i], a.channels[0].points[i].dev, 5e-9 * a.channels[0].points[i].dev);
+    }
+    // Without a choice the file has several rate columns (the deviation and its bounds).
+    EXPECT_THROW((void)io::read_allan_curve_csv(path), InputError);
   }
 }

@@ -23,25 +23,16 @@
 
 #include "imualign/calib/rate_table.hpp"
 #include "imualign/calib/segment_noise.hpp"
+#include "imualign/io/allan_json.hpp"
 #include "imualign/io/plan_json.hpp"
 #include "imualign/sim/gyro_noise.hpp"
 #include "imualign/sim/schedule.hpp"
 
 namespace imualign::design {
 
-// A tabulated Allan deviation curve (all three axes alike), SI.
-struct AllanCurve {
-  std::vector<double> tau_s;       // strictly increasing, > 0
-  std::vector<double> adev_rad_s;  // > 0
-  std::string source;              // file name, for messages
-};
-
-// Reads a CSV with a header: a column tau_s and deviation columns whose names end in a unit,
-// _deg_h, _deg_s, _dps or _rad_s (e.g. oadev_deg_h). '#' lines before the header are skipped.
-// `columns` picks deviation columns by name; empty: the single deviation column of the file
-// (an error if there are several). With several columns the largest value of each row is used
-// (the noisiest axis). Throws InputError with file, line and column.
-AllanCurve read_allan_curve_csv(const std::string& path, const std::vector<std::string>& columns = {});
+// A tabulated Allan deviation curve and its CSV reader: the io module's (io/allan_json.hpp).
+using AllanCurve = io::AllanCurveTable;
+using io::read_allan_curve_csv;
 
 // The gyro's noise: IEEE 952 terms (used when from_terms), or a tabulated curve.
 struct GyroNoise {

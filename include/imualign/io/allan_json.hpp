@@ -118,6 +118,22 @@ Json allan_file_to_json(const AllanFile& file);
 AllanFile allan_file_from_json(const Json& j, const std::string& file);
 AllanFile read_allan_json(const std::string& path);
 
+// A tabulated Allan deviation curve of a gyro (all three axes alike), SI: what `plan
+// --allan-csv` reads from the curve CSV (or any CSV in that shape).
+struct AllanCurveTable {
+  std::vector<double> tau_s;       // strictly increasing, > 0
+  std::vector<double> adev_rad_s;  // > 0
+  std::string source;              // file name, for messages
+};
+
+// Reads a CSV with a header: a column tau_s and deviation columns whose names end in a rate
+// unit of io/column_units.hpp (_deg_h, _deg_s, _dps, _rad_s; e.g. oadev_deg_h). '#' lines
+// before the header are skipped. `columns` picks deviation columns by name; empty: the single
+// deviation column of the file (an error if there are several). With several columns the
+// largest value of each row is used (the noisiest axis). Throws InputError with file, line
+// and column.
+AllanCurveTable read_allan_curve_csv(const std::string& path, const std::vector<std::string>& columns = {});
+
 // Largest fitted N and K over the channels of a sensor, SI (nullopt: no fitted channel of it).
 std::optional<double> largest_noise_density(const AllanFile& file, SensorKind sensor);
 std::optional<double> largest_random_walk(const AllanFile& file, SensorKind sensor);
