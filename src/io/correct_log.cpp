@@ -18,7 +18,9 @@
 #include <utility>
 
 #include "imualign/core/errors.hpp"
+#include "imualign/core/units.hpp"
 #include "imualign/io/atomic_file.hpp"
+#include "imualign/io/column_units.hpp"
 #include "imualign/io/csv.hpp"
 #include "imualign/io/gyro_log.hpp"
 
@@ -203,31 +205,37 @@ CorrectLogStats stream_log(const std::string& path, OnBlock&& on_row_block, std:
 
 AccelColumns find_accel_columns(const std::vector<std::string>& columns, double g, const std::string& file,
                                 std::size_t header_line) {
+  // The accelerometer channels accel_<axis>_<unit> with a specific-force unit of the one
+  // column-unit table (io/column_units.hpp: m_s2, g, mg), as the IMU log reader takes them;
+  // _g and _mg use the caller's standard gravity.
   AccelColumns out;
-  int found = 0;
-  for (const auto& [suffix, scale] : {std::pair{std::string("_m_s2"), 1.0}, std::pair{std::string("_g"), g}}) {
+  std::string found_suffix;
+  for (const ColumnUnit& u : column_units()) {
+    if (u.quantity != Quantity::kSpecificForce) continue;
+    std::string suffix(1, '_');
+    suffix.append(u.suffix);
     int n = 0;
     std::array<std::size_t, 3> cols{};
-    for (int i = 0; i < 3; ++i) {
-      const std::string name = std::string("accel_") + "xyz"[i] + suffix;
-      for (std::size_t c = 0; c < columns.size(); ++c) {
-        if (columns[c] == name) {
-          cols[static_cast<std::size_t>(i)] = c;
-          ++n;
-          break;
-        }
-      }
+    for (std::size_t c = 0; c < columns.size(); ++c) {
+      const ColumnName name = classify_column(columns[c]);
+      if (name.sensor != ColumnSensor::kAccel || name.axis < 0 || name.unit == nullptr || name.unit->suffix != u.suffix) continue;
+      const char base[] = {'a', 'c', 'c', 'e', 'l', '_', "xyz"[name.axis], '\0'};
+      if (name.base != base) continue;  // acc_x, accel2_x: not apply's channels
+      cols[static_cast<std::size_t>(name.axis)] = c;
+      ++n;
     }
     if (n == 0) continue;
     if (n != 3) {
       throw InputError(file, header_line, 0, "header: the accelerometer columns accel_{x,y,z}" + suffix +
                                                  " are incomplete: give all three or none");
     }
-    if (found > 0) throw InputError(file, header_line, 0, "header: accelerometer columns in two units (_m_s2 and _g)");
-    ++found;
+    if (!found_suffix.empty()) {
+      throw InputError(file, header_line, 0, "header: accelerometer columns in two units (" + found_suffix + " and " + suffix + ")");
+    }
+    found_suffix = suffix;
     out.present = true;
     out.columns = cols;
-    out.to_m_s2 = scale;
+    out.to_m_s2 = u.suffix == "m_s2" ? 1.0 : u.to_si / units::kStandardGravity_m_s2 * g;
   }
   return out;
 }
@@ -263,7 +271,7 @@ CorrectLogStats correct_imu_log(const std::string& input_path, const std::string
     if (correction.accel && !acc.present) {
       throw InputError(input_path, l.header_line, 0,
                        "header: the calibration corrects the accelerometer but the log has no accelerometer columns "
-                       "(accel_{x,y,z}_m_s2 or _g)");
+                       "(accel_{x,y,z}_m_s2, _g or _mg)");
     }
     if (acc.present && !correction.accel && !correction.pass_accel) {
       throw InputError(input_path, l.header_line, 0,

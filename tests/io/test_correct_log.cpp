@@ -212,3 +212,28 @@ TEST(CorrectLog, FileLargerThanMemoryWithoutLineEndsIsRefusedQuickly) {
   EXPECT_THROW(io::read_gyro_log(p), InputError);
   EXPECT_EQ(dir.count(), 1u);
 }
+
+// apply's accelerometer columns come from the column-unit table, as the IMU log reader's:
+// m_s2, g and mg (g and mg at the caller's standard gravity), all three of one unit.
+TEST(CorrectLog, AccelColumnsFromTheColumnUnitTable) {
+  const double g = 9.81;
+  const auto find = [&](std::vector<std::string> cols) { return io::find_accel_columns(cols, g, "log.csv", 1); };
+  const io::AccelColumns si = find({"t_s", "gyro_x_dps", "accel_z_m_s2", "accel_x_m_s2", "accel_y_m_s2"});
+  ASSERT_TRUE(si.present);
+  EXPECT_EQ(si.columns, (std::array<std::size_t, 3>{3, 4, 2}));
+  EXPECT_EQ(si.to_m_s2, 1.0);
+  EXPECT_EQ(find({"accel_x_g", "accel_y_g", "accel_z_g"}).to_m_s2, g);
+  EXPECT_DOUBLE_EQ(find({"accel_x_mg", "accel_y_mg", "accel_z_mg"}).to_m_s2, g * 1e-3);
+  EXPECT_FALSE(find({"t_s", "gyro_x_dps", "acc_x_m_s2", "acc_y_m_s2", "acc_z_m_s2", "mag_x_g"}).present);
+  const auto error = [&](std::vector<std::string> cols) {
+    try {
+      (void)find(cols);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(error({"accel_x_g", "accel_y_g"}), "log.csv:1: header: the accelerometer columns accel_{x,y,z}_g are incomplete: give all three or none");
+  EXPECT_EQ(error({"accel_x_m_s2", "accel_y_m_s2", "accel_z_m_s2", "accel_x_g", "accel_y_g", "accel_z_g"}),
+            "log.csv:1: header: accelerometer columns in two units (_m_s2 and _g)");
+}

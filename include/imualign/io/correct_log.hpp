@@ -47,11 +47,12 @@ struct ImuCorrection {
   Eigen::Matrix3d K_ga_rad_s_per_m_s2 = Eigen::Matrix3d::Zero();  // needs accel
   // Which log triads may be copied uncorrected (the log has them, the calibration does not).
   bool pass_gyro = false, pass_accel = false;
-  double standard_gravity_m_s2 = 9.80665;  // for accelerometer columns in g (_g)
+  double standard_gravity_m_s2 = 9.80665;  // for accelerometer columns in g or mg (_g, _mg)
 };
 
-// The log's accelerometer columns: accel_{x,y,z}_m_s2 or accel_{x,y,z}_g (all three, one
-// unit), or none. Throws InputError for an incomplete or mixed triad.
+// The log's accelerometer columns: accel_{x,y,z}_<unit>, a specific-force unit of the
+// column-unit table (m_s2, g, mg; io/column_units.hpp) as the IMU log reader takes them (all
+// three, one unit), or none. Throws InputError for an incomplete or mixed triad.
 struct AccelColumns {
   bool present = false;
   std::array<std::size_t, 3> columns{};
