@@ -1,7 +1,5 @@
 // imualign allan: Allan-family deviations of IMU channels with confidence intervals, IEEE 952
 // noise terms, averaging time for a target, Kalibr imu.yaml. See docs/noise.md.
-#include <fmt/format.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -148,9 +146,6 @@ int run_allan(const AllanFlags& f) {
                              : "two-sided, as given by --confidence";
   file.chi2_quantiles = "Stable32: exact up to 100 dof, Wilson-Hilferty (Abramowitz-Stegun 26.4.17) above";
   file.si = f.si;
-  io::KalibrImu kal;
-  kal.update_rate_hz = csv.sample_rate_hz;
-  auto keep_max = [](std::optional<double>& slot, double v) { slot = slot ? std::max(*slot, v) : v; };
   for (std::size_t k = 0; k < results.size(); ++k) {
     const auto& r = results[k];
     const SensorKind sensor = csv.units[k].sensor;
@@ -161,13 +156,6 @@ int run_allan(const AllanFlags& f) {
       std::fprintf(stderr, "allan: %s: %s %.4g, %s %.4g, %s %.4g (fit, %d points)\n", csv.columns[k].c_str(), n.name.c_str(),
                    r.terms->N.value * n.from_si, b.name.c_str(), r.terms->B.value * b.from_si, kk.name.c_str(),
                    r.terms->K.value * kk.from_si, r.terms->points);
-      if (sensor == SensorKind::kGyro) {
-        keep_max(kal.gyroscope_noise_density, r.terms->N.value);
-        keep_max(kal.gyroscope_random_walk, r.terms->K.value);
-      } else {
-        keep_max(kal.accelerometer_noise_density, r.terms->N.value);
-        keep_max(kal.accelerometer_random_walk, r.terms->K.value);
-      }
     }
     const double target_disp = sensor == SensorKind::kGyro ? f.target_deg_h : f.target_mg;
     if (std::isfinite(target_disp) && !tdev) {
@@ -195,6 +183,7 @@ int run_allan(const AllanFlags& f) {
   }
   const io::Json j = io::allan_file_to_json(file);
   const std::string text = io::allan_curve_csv(file);
+  const io::KalibrImu kal = io::kalibr_noise_from_allan(file);  // the largest axis per sensor
 
   // Outputs: the curve CSV to --out ('-' = stdout unless --json), JSON to stdout with --json.
   if (f.json) (void)io::dump(j);  // refuses a non-finite number before any file is written
