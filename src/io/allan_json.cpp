@@ -91,7 +91,7 @@ AllanUnit allan_term_unit(SensorKind sensor, bool si, int i) {
 
 std::string allan_curve_csv(const AllanFile& a) {
   if (a.channels.empty()) throw std::invalid_argument("allan_curve_csv: no channel");
-  std::string text = "tau_s,m";
+  std::string text = "# imualign-allan-curve v1 estimator=" + a.estimator + " units=" + (a.si ? "SI" : "display") + "\ntau_s,m";
   for (const AllanFileChannel& c : a.channels) {
     const Unit d = deviation_unit(c.sensor, a.time_deviation, a.si);
     text += fmt::format(",{0}_n,{0}_alpha,{0}_edf,{0}_{1}_{2},{0}_lo_{2},{0}_hi_{2}", classify_column(c.column).base, a.estimator, d.name);
@@ -318,7 +318,15 @@ AllanCurveTable read_allan_curve_csv(const std::string& path, const std::vector<
   std::vector<std::size_t> offsets;
   std::vector<std::string> header;
   while (reader.next(line)) {
-    if (line.empty() || line[0] == '#') continue;
+    if (line.empty()) continue;
+    if (line[0] == '#') {
+      // allan --out's first line names the format; other tools' curves have none.
+      constexpr std::string_view kTag = "# imualign-allan-curve ";
+      if (line.substr(0, kTag.size()) == kTag && line.substr(kTag.size(), 3) != "v1 " && line.substr(kTag.size()) != "v1") {
+        throw InputError(path, reader.line_number(), kTag.size() + 1, "this build reads version v1 of imualign-allan-curve");
+      }
+      continue;
+    }
     split_fields(line, fields, offsets);
     header.assign(fields.begin(), fields.end());
     break;

@@ -13,7 +13,7 @@ imualign_cli_test(NAME allan.json_and_terms
   MUST_EXIST allan_curve.csv DEPENDS allan.make_static_log)
 imualign_cli_test(NAME allan.csv_header
   ARGS allan --in allan_static.csv --columns gyro_z_dps --estimator mdev --taus 0.01,0.1,1 --quiet
-  STDOUT "^tau_s,m,gyro_z_n,gyro_z_alpha,gyro_z_edf,gyro_z_mdev_deg_h,gyro_z_lo_deg_h,gyro_z_hi_deg_h\n0\\.01,1,"
+  STDOUT "^# imualign-allan-curve v1 estimator=mdev units=display\ntau_s,m,gyro_z_n,gyro_z_alpha,gyro_z_edf,gyro_z_mdev_deg_h,gyro_z_lo_deg_h,gyro_z_hi_deg_h\n0\\.01,1,"
   DEPENDS allan.make_static_log)
 imualign_cli_test(NAME allan.kalibr
   ARGS allan --in allan_static.csv --quiet --out allan_k.csv --kalibr -
@@ -49,7 +49,7 @@ imualign_cli_test(NAME allan.no_time_needs_rate
   EXIT 1 STDERR "has no t_s column; give the sample rate with --sample-rate-hz")
 imualign_cli_test(NAME allan.no_time_with_rate
   ARGS allan --in ${ALLAN_DATA}/allan_no_time.csv --sample-rate-hz 100 --taus 0.01,0.02 --no-intervals --quiet
-  STDOUT "^tau_s,m,gyro_x_n,.*,accel_x_oadev_mg,")
+  STDOUT "^# imualign-allan-curve v1 estimator=oadev units=display\ntau_s,m,gyro_x_n,.*,accel_x_oadev_mg,")
 imualign_cli_test(NAME allan.phase_on_rate_columns
   ARGS allan --in ${ALLAN_DATA}/allan_gap.csv --phase --columns gyro_x_dps
   EXIT 1 STDERR "allan_gap\\.csv:1:2: column 'gyro_x_dps' holds rate data \\(unit _dps\\), but angle data were asked; use --rate")

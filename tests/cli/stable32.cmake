@@ -7,7 +7,7 @@ imualign_cli_test(NAME stable32.one_sigma_said
 # The total family through the CLI: a curve, bounds not computed (0), TTOTDEV in angle units.
 imualign_cli_test(NAME stable32.mtotdev_curve
   ARGS allan --in allan_static.csv --columns gyro_z_dps --estimator mtotdev --taus 0.01,0.1,1 --quiet
-  STDOUT "^tau_s,m,gyro_z_n,gyro_z_alpha,gyro_z_edf,gyro_z_mtotdev_deg_h,gyro_z_lo_deg_h,gyro_z_hi_deg_h\n0\\.01,1,60000,0,0,[0-9.e+-]+,0,0\n0\\.1,10,59973,"
+  STDOUT "^# imualign-allan-curve v1 estimator=mtotdev units=display\ntau_s,m,gyro_z_n,gyro_z_alpha,gyro_z_edf,gyro_z_mtotdev_deg_h,gyro_z_lo_deg_h,gyro_z_hi_deg_h\n0\\.01,1,60000,0,0,[0-9.e+-]+,0,0\n0\\.1,10,59973,"
   DEPENDS allan.make_static_log)
 imualign_cli_test(NAME stable32.ttotdev_angle_unit
   ARGS allan --in allan_static.csv --columns gyro_z_dps --estimator ttotdev --taus 0.1 --quiet

@@ -188,9 +188,10 @@ TEST(AllanJson, KeysCarryTheirUnitsAndValuesAreConvertedFromSi) {
 
 TEST(AllanJson, CurveCsvHasOneRowPerTauWithUnitsInTheHeader) {
   const std::string csv = io::allan_curve_csv(sample(false, false));
-  EXPECT_THAT(csv, ::testing::StartsWith("tau_s,m,gyro_x_n,gyro_x_alpha,gyro_x_edf,gyro_x_oadev_deg_h,gyro_x_lo_deg_h,gyro_x_hi_deg_h,"
+  EXPECT_THAT(csv, ::testing::StartsWith("# imualign-allan-curve v1 estimator=oadev units=display\n"
+                                         "tau_s,m,gyro_x_n,gyro_x_alpha,gyro_x_edf,gyro_x_oadev_deg_h,gyro_x_lo_deg_h,gyro_x_hi_deg_h,"
                                          "accel_z_n,accel_z_alpha,accel_z_edf,accel_z_oadev_mg,accel_z_lo_mg,accel_z_hi_mg\n0.01,1,"));
-  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 5);
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 6);  // format line, header, 4 taus
   io::AllanFile bad = sample(true, false);
   bad.channels[1].points.pop_back();
   EXPECT_THROW((void)io::allan_curve_csv(bad), std::invalid_argument);
@@ -267,5 +268,19 @@ TEST(AllanJson, CurveCsvReadsBackThroughThePlannersReader) {
     }
     // Without a choice the file has several rate columns (the deviation and its bounds).
     EXPECT_THROW((void)io::read_allan_curve_csv(path), InputError);
+    // A later version of the curve is refused with its line and column.
+    const std::string v2 = dir + "/allan_curve_v2.csv";
+    {
+      std::FILE* f = std::fopen(v2.c_str(), "w");
+      ASSERT_NE(f, nullptr);
+      std::fputs("# imualign-allan-curve v2\ntau_s,oadev_deg_h\n1,2\n2,1\n", f);
+      std::fclose(f);
+    }
+    try {
+      (void)io::read_allan_curve_csv(v2);
+      ADD_FAILURE() << "v2 accepted";
+    } catch (const InputError& e) {
+      EXPECT_THAT(e.what(), HasSubstr("allan_curve_v2.csv:1:24: this build reads version v1 of imualign-allan-curve"));
+    }
   }
 }
