@@ -67,13 +67,6 @@ std::vector<std::string> split_list(const std::string& s) {
   return out;
 }
 
-struct ChannelResult {
-  noise::AllanCurve curve;
-  std::optional<noise::NoiseTerms> terms;
-  std::string terms_note;
-  noise::SlopeReadouts readouts;
-};
-
 int run_allan(const AllanFlags& f) {
   const noise::Estimator est = noise::parse_estimator(f.estimator);
   noise::AllanOptions ao;
@@ -90,7 +83,6 @@ int run_allan(const AllanFlags& f) {
     }
     ao.alpha = static_cast<int>(alpha);
   }
-  const bool tdev = noise::is_time_deviation(est);
 
   noise::ChannelCsvOptions co;
   co.columns = split_list(f.columns);
@@ -110,76 +102,36 @@ int run_allan(const AllanFlags& f) {
                  f.confidence == noise::kOneSigmaConfidence ? " (1 sigma, erf(1/sqrt(2)); Stable32's 0.683)" : "");
   }
 
+  noise::AllanAnalysisOptions an;
+  an.type = type;
+  an.allan = ao;
+  an.fit.min_tau_s = f.fit_min_tau_s;
+  an.fit.max_tau_s = f.fit_max_tau_s;
+  if (std::isfinite(f.target_deg_h)) an.target_gyro_rad_s = units::deg_h_to_rad_s(f.target_deg_h);
+  if (std::isfinite(f.target_mg)) an.target_accel_m_s2 = f.target_mg * 1e-3 * units::kStandardGravity_m_s2;
+  an.si = f.si;
   Progress bar("allan", static_cast<double>(csv.columns.size()), f.quiet);
-  std::vector<ChannelResult> results;
-  for (std::size_t k = 0; k < csv.columns.size(); ++k) {
-    ao.progress = [&, k](double x) { bar.update(static_cast<double>(k) + x); };
-    ChannelResult r;
-    r.curve = noise::allan(csv.data[k], type, csv.sample_rate_hz, ao);
-    if (est == noise::Estimator::kAdev || est == noise::Estimator::kOadev || est == noise::Estimator::kTotdev) {
-      noise::NoiseFitOptions fo;
-      fo.min_tau_s = f.fit_min_tau_s;
-      fo.max_tau_s = f.fit_max_tau_s;
-      try {
-        r.terms = noise::fit_noise_terms(r.curve, fo);
-      } catch (const std::invalid_argument& e) {
-        r.terms_note = e.what();
-      }
-      r.readouts = noise::slope_readouts(r.curve);
-    } else {
-      r.terms_note = "noise terms are fitted to adev, oadev or totdev curves only";
-    }
-    results.push_back(std::move(r));
-  }
+  an.progress = [&](double x) { bar.update(x); };
+  const io::AllanFile file = noise::analyse_allan(csv, f.in, an);
   bar.finish();
 
-  io::AllanFile file;
-  file.input = f.in;
-  file.estimator = f.estimator;
-  file.angle_data = f.phase;
-  file.time_deviation = tdev;
-  file.sample_rate_hz = csv.sample_rate_hz;
-  file.samples = static_cast<long long>(csv.rows);
-  file.confidence = f.confidence;
-  file.confidence_note = f.confidence == noise::kOneSigmaConfidence
-                             ? "two-sided one sigma, erf(1/sqrt(2)) = 0.6826894921 (Stable32's 0.683)"
-                             : "two-sided, as given by --confidence";
-  file.chi2_quantiles = "Stable32: exact up to 100 dof, Wilson-Hilferty (Abramowitz-Stegun 26.4.17) above";
-  file.si = f.si;
-  for (std::size_t k = 0; k < results.size(); ++k) {
-    const auto& r = results[k];
-    const SensorKind sensor = csv.units[k].sensor;
-    io::AllanFileChannel c = noise::allan_file_channel(csv.columns[k], sensor, r.curve, r.terms, r.terms_note, r.readouts);
+  for (const io::AllanFileChannel& c : file.channels) {
+    const SensorKind sensor = c.sensor == imualign::SensorKind::kGyro ? SensorKind::kGyro : SensorKind::kAccel;
+    if (c.terms) {
+      const io::AllanUnit n = term_unit(sensor, f.si, 1), b = term_unit(sensor, f.si, 2), k = term_unit(sensor, f.si, 3);
+      std::fprintf(stderr, "allan: %s: %s %.4g, %s %.4g, %s %.4g (fit, %lld points)\n", c.column.c_str(), n.name.c_str(),
+                   c.terms->N.value * n.from_si, b.name.c_str(), c.terms->B.value * b.from_si, k.name.c_str(),
+                   c.terms->K.value * k.from_si, c.terms->points);
+    }
+    if (!c.averaging) continue;
     const io::AllanUnit rate = display(sensor, f.si);
-    if (r.terms) {
-      const io::AllanUnit n = term_unit(sensor, f.si, 1), b = term_unit(sensor, f.si, 2), kk = term_unit(sensor, f.si, 3);
-      std::fprintf(stderr, "allan: %s: %s %.4g, %s %.4g, %s %.4g (fit, %d points)\n", csv.columns[k].c_str(), n.name.c_str(),
-                   r.terms->N.value * n.from_si, b.name.c_str(), r.terms->B.value * b.from_si, kk.name.c_str(),
-                   r.terms->K.value * kk.from_si, r.terms->points);
-    }
-    const double target_disp = sensor == SensorKind::kGyro ? f.target_deg_h : f.target_mg;
-    if (std::isfinite(target_disp) && !tdev) {
-      const double target_si = sensor == SensorKind::kGyro ? units::deg_h_to_rad_s(target_disp)
-                                                           : target_disp * 1e-3 * units::kStandardGravity_m_s2;
-      io::AllanFileAveraging a;
-      a.target = target_si;
-      const auto say = [&](const char* key, const std::optional<noise::AveragingTime>& at) {
-        if (!at) return;
-        std::fprintf(stderr, "allan: %s: %s: %.4g %s reached at tau = %.4g s (first grid tau %.4g s)\n", csv.columns[k].c_str(),
-                     key, target_si * rate.from_si, rate.name.c_str(), at->tau_s, at->grid_tau_s);
-      };
-      const auto measured = noise::averaging_time(r.curve, target_si);
-      say("measured", measured);
-      a.measured = noise::allan_file_crossing(measured);
-      if (r.terms) {
-        const auto model = noise::averaging_time(*r.terms, target_si, r.curve.tau0_s, static_cast<double>(csv.rows) / csv.sample_rate_hz);
-        say("model", model);
-        a.has_model = true;
-        a.model = noise::allan_file_crossing(model);
-      }
-      c.averaging = a;
-    }
-    file.channels.push_back(std::move(c));
+    const auto say = [&](const char* key, const std::optional<io::AllanFileCrossing>& at) {
+      if (!at) return;
+      std::fprintf(stderr, "allan: %s: %s: %.4g %s reached at tau = %.4g s (first grid tau %.4g s)\n", c.column.c_str(), key,
+                   c.averaging->target * rate.from_si, rate.name.c_str(), at->tau_s, at->grid_tau_s);
+    };
+    say("measured", c.averaging->measured);
+    if (c.averaging->has_model) say("model", c.averaging->model);
   }
   const io::Json j = io::allan_file_to_json(file);
   const std::string text = io::allan_curve_csv(file);

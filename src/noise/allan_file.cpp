@@ -1,5 +1,9 @@
 #include "imualign/noise/allan_file.hpp"
 
+#include <stdexcept>
+
+#include "imualign/noise/estimator.hpp"
+
 namespace imualign::noise {
 namespace {
 
@@ -30,6 +34,59 @@ io::AllanFileChannel allan_file_channel(const std::string& column, SensorKind se
 std::optional<io::AllanFileCrossing> allan_file_crossing(const std::optional<AveragingTime>& t) {
   if (!t) return std::nullopt;
   return io::AllanFileCrossing{t->tau_s, t->grid_tau_s, t->dev_at_grid};
+}
+
+io::AllanFile analyse_allan(const ChannelCsv& csv, const std::string& input, const AllanAnalysisOptions& o) {
+  const Estimator est = o.allan.estimator;
+  const bool tdev = is_time_deviation(est);
+  io::AllanFile file;
+  file.input = input;
+  file.estimator = std::string(name(est));
+  file.angle_data = o.type == DataType::kAngle;
+  file.time_deviation = tdev;
+  file.sample_rate_hz = csv.sample_rate_hz;
+  file.samples = static_cast<long long>(csv.rows);
+  file.confidence = o.allan.confidence;
+  file.confidence_note = o.allan.confidence == kOneSigmaConfidence
+                             ? "two-sided one sigma, erf(1/sqrt(2)) = 0.6826894921 (Stable32's 0.683)"
+                             : "two-sided, as given by --confidence";
+  file.chi2_quantiles = "Stable32: exact up to 100 dof, Wilson-Hilferty (Abramowitz-Stegun 26.4.17) above";
+  file.si = o.si;
+  const bool fitted = est == Estimator::kAdev || est == Estimator::kOadev || est == Estimator::kTotdev;
+  AllanOptions ao = o.allan;
+  for (std::size_t k = 0; k < csv.columns.size(); ++k) {
+    if (o.progress) ao.progress = [&, k](double x) { o.progress(static_cast<double>(k) + x); };
+    const AllanCurve curve = allan(csv.data[k], o.type, csv.sample_rate_hz, ao);
+    std::optional<NoiseTerms> terms;
+    std::string note;
+    SlopeReadouts readouts;
+    if (fitted) {
+      try {
+        terms = fit_noise_terms(curve, o.fit);
+      } catch (const std::invalid_argument& e) {
+        note = e.what();
+      }
+      readouts = slope_readouts(curve);
+    } else {
+      note = "noise terms are fitted to adev, oadev or totdev curves only";
+    }
+    const SensorKind sensor = csv.units[k].sensor;
+    io::AllanFileChannel c = allan_file_channel(csv.columns[k], sensor, curve, terms, note, readouts);
+    const double target = sensor == SensorKind::kGyro ? o.target_gyro_rad_s : o.target_accel_m_s2;
+    if (std::isfinite(target) && !tdev) {
+      io::AllanFileAveraging a;
+      a.target = target;
+      a.measured = allan_file_crossing(averaging_time(curve, target));
+      if (terms) {
+        a.has_model = true;
+        a.model = allan_file_crossing(
+            averaging_time(*terms, target, curve.tau0_s, static_cast<double>(csv.rows) / csv.sample_rate_hz));
+      }
+      c.averaging = a;
+    }
+    file.channels.push_back(std::move(c));
+  }
+  return file;
 }
 
 }  // namespace imualign::noise

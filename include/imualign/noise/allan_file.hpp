@@ -1,6 +1,8 @@
 #pragma once
 // The noise results in the allan result file's structs (io/allan_json.hpp): the conversion
 // lives here, with the types it converts, because io may not include noise headers.
+#include <cmath>
+#include <functional>
 #include <optional>
 #include <string>
 
@@ -19,5 +21,20 @@ io::AllanFileChannel allan_file_channel(const std::string& column, SensorKind se
                                         const SlopeReadouts& readouts);
 
 std::optional<io::AllanFileCrossing> allan_file_crossing(const std::optional<AveragingTime>& t);
+
+// What `imualign allan` computes per channel of a channel CSV, as the result file holds it.
+struct AllanAnalysisOptions {
+  DataType type = DataType::kRate;  // rates, or angles / velocities (--phase)
+  AllanOptions allan;            // estimator, tau grid, confidence, bounds, threads
+  NoiseFitOptions fit;           // the IEEE 952 fit's tau range (fitted to adev, oadev, totdev only)
+  double target_gyro_rad_s = NAN;   // averaging time to reach it (rate deviations only); NaN: none
+  double target_accel_m_s2 = NAN;
+  bool si = false;               // the file's units (io::AllanFile::si)
+  std::function<void(double)> progress;  // 0 .. number of channels
+};
+
+// Curve, fitted terms (or why not), slope readouts and averaging times of every channel of
+// `csv` (read from `input`, named in the file). Errors: as noise::allan.
+io::AllanFile analyse_allan(const ChannelCsv& csv, const std::string& input, const AllanAnalysisOptions& options);
 
 }  // namespace imualign::noise
