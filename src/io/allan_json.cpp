@@ -384,8 +384,7 @@ AllanCurveTable read_allan_curve_csv(const std::string& path, const std::vector<
 
 AllanFile read_allan_json(const std::string& path) { return allan_file_from_json(read_json_file(path), path); }
 
-namespace {
-std::optional<double> largest(const AllanFile& a, SensorKind s, AllanFileTerm AllanFileTerms::*term) {
+std::optional<double> largest_term(const AllanFile& a, SensorKind s, AllanFileTerm AllanFileTerms::*term) {
   std::optional<double> out;
   for (const AllanFileChannel& c : a.channels) {
     if (c.sensor != s || !c.terms) continue;
@@ -394,13 +393,19 @@ std::optional<double> largest(const AllanFile& a, SensorKind s, AllanFileTerm Al
   }
   return out;
 }
-}  // namespace
+
+const AllanFileChannel* find_channel(const AllanFile& a, SensorKind s, int axis) {
+  for (const AllanFileChannel& c : a.channels) {
+    if (c.sensor == s && classify_column(c.column).axis == axis) return &c;
+  }
+  return nullptr;
+}
 
 std::optional<double> largest_noise_density(const AllanFile& a, SensorKind s) {
-  return largest(a, s, &AllanFileTerms::N);
+  return largest_term(a, s, &AllanFileTerms::N);
 }
 std::optional<double> largest_random_walk(const AllanFile& a, SensorKind s) {
-  return largest(a, s, &AllanFileTerms::K);
+  return largest_term(a, s, &AllanFileTerms::K);
 }
 
 }  // namespace imualign::io

@@ -184,6 +184,12 @@ TEST(AllanJson, KeysCarryTheirUnitsAndValuesAreConvertedFromSi) {
   expect_close(*io::largest_noise_density(r, SensorKind::kAccelerometer), 30.0 * 2e-4);
   EXPECT_EQ(*io::largest_random_walk(r, SensorKind::kGyro), 0.0);
   EXPECT_FALSE(io::largest_noise_density(round_trip(sample(false, true)), SensorKind::kGyro).has_value());
+  expect_close(*io::largest_term(r, SensorKind::kAccelerometer, &io::AllanFileTerms::B), 30.0 * 5e-6);
+  // Channels by sensor and axis, from the column names (gyro_x_dps, accel_z_m_s2).
+  ASSERT_NE(io::find_channel(r, SensorKind::kAccelerometer, 2), nullptr);
+  EXPECT_EQ(io::find_channel(r, SensorKind::kAccelerometer, 2)->column, "accel_z_m_s2");
+  EXPECT_EQ(io::find_channel(r, SensorKind::kGyro, 0)->column, "gyro_x_dps");
+  EXPECT_EQ(io::find_channel(r, SensorKind::kGyro, 2), nullptr);
 }
 
 TEST(AllanJson, CurveCsvHasOneRowPerTauWithUnitsInTheHeader) {

@@ -134,8 +134,14 @@ struct AllanCurveTable {
 // and column.
 AllanCurveTable read_allan_curve_csv(const std::string& path, const std::vector<std::string>& columns = {});
 
-// Largest fitted N and K over the channels of a sensor, SI (nullopt: no fitted channel of it).
-std::optional<double> largest_noise_density(const AllanFile& file, SensorKind sensor);
-std::optional<double> largest_random_walk(const AllanFile& file, SensorKind sensor);
+// Largest fitted term over the channels of a sensor, SI (nullopt: no fitted channel of it);
+// e.g. largest_term(f, SensorKind::kGyro, &AllanFileTerms::B) for the bias instability.
+std::optional<double> largest_term(const AllanFile& file, SensorKind sensor, AllanFileTerm AllanFileTerms::*term);
+std::optional<double> largest_noise_density(const AllanFile& file, SensorKind sensor);  // N
+std::optional<double> largest_random_walk(const AllanFile& file, SensorKind sensor);    // K
+
+// The channel of a sensor's axis (0, 1, 2 for x, y, z, from its column name through
+// io/column_units.hpp: gyro_y_dps is the gyro's y), or nullptr when the file has none.
+const AllanFileChannel* find_channel(const AllanFile& file, SensorKind sensor, int axis);
 
 }  // namespace imualign::io
