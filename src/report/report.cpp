@@ -365,13 +365,6 @@ std::string budget_html(const BudgetSection& b) {
   return o.str();
 }
 
-std::vector<std::size_t> counts(const io::Json& j, const std::string& file, const std::string& where) {
-  if (!j.is_array()) throw InputError(file, 0, 0, where + ": expected an array of counts");
-  std::vector<std::size_t> out;
-  for (const auto& v : j) out.push_back(v.get<std::size_t>());
-  return out;
-}
-
 }  // namespace
 
 double model_deviation(const NoiseTermValues& t, double tau_s) {
@@ -483,79 +476,48 @@ BudgetSection budget_section(const design::MountBudget& m) {
   return b;
 }
 
-BudgetSection budget_section_from_json(const io::Json& j, const std::string& file) {
-  io::check_format(j, file, "imualign-budget", 1);
-  const io::JsonFields f(j, file, "");
+BudgetSection budget_section(const io::BudgetFile& f) {
   BudgetSection b;
-  const io::JsonFields mc(f.child("monte_carlo"), file, "monte_carlo");
-  b.bin_width_rad = units::deg_to_rad(mc.number("histogram_bin_width_deg"));
-  b.samples = static_cast<std::size_t>(mc.number("samples"));
-  const io::JsonFields any(f.child("any_gyro_total"), file, "any_gyro_total");
-  b.any_gyro_counts = counts(any.child("histogram_counts"), file, "any_gyro_total.histogram_counts");
-  for (const auto& [name, v] : any.child("percentiles_deg").items()) b.any_gyro_percentiles_rad.emplace_back(name, units::deg_to_rad(v.get<double>()));
-  const io::JsonFields gyros(f.child("gyros"), file, "gyros");
-  for (int g = 0; g < 3; ++g) {
-    const io::JsonFields gf(gyros.child(kAxisName[g]), file, std::string("gyros.") + kAxisName[g]);
-    b.worst_case_rad[g] = units::deg_to_rad(gf.number("worst_case_deg"));
-    b.rss_rad[g] = units::deg_to_rad(gf.number("rss_deg"));
-    const io::JsonFields t(gf.child("monte_carlo_total"), file, std::string("gyros.") + kAxisName[g] + ".monte_carlo_total");
-    b.gyro_counts[g] = counts(t.child("histogram_counts"), file, "histogram_counts");
+  b.bin_width_rad = f.histogram_bin_width_rad;
+  b.samples = static_cast<std::size_t>(f.samples);
+  const auto counts = [](const std::vector<std::uint64_t>& c) { return std::vector<std::size_t>(c.begin(), c.end()); };
+  b.any_gyro_counts = counts(f.any_gyro_total.histogram_counts);
+  for (std::size_t i = 0; i < f.percentiles.size(); ++i) {
+    b.any_gyro_percentiles_rad.emplace_back(io::percentile_key(f.percentiles[i]), f.any_gyro_total.percentile_rad[i]);
   }
-  const io::JsonFields art(f.child("article"), file, "article");
-  b.psi_total_rad = units::deg_to_rad(art.number("psi_total_deg"));
+  for (int g = 0; g < 3; ++g) {
+    b.worst_case_rad[g] = f.gyros[g].worst_case_rad;
+    b.rss_rad[g] = f.gyros[g].rss_rad;
+    b.gyro_counts[g] = counts(f.gyros[g].monte_carlo_total.histogram_counts);
+  }
+  b.psi_total_rad = f.psi_total_rad;
   return b;
 }
 
-std::vector<AllanChannel> allan_channels_from_json(const io::Json& j, const std::string& file) {
-  io::check_format(j, file, "imualign-allan", 1);
-  const io::JsonFields f(j, file, "");
-  const std::string estimator = f.string("estimator");
-  const io::Json& channels = f.child("channels");
+std::vector<AllanChannel> allan_channels(const io::AllanFile& a, const std::string& file) {
   std::vector<AllanChannel> out;
-  for (std::size_t k = 0; k < channels.size(); ++k) {
-    const std::string where = "channels[" + std::to_string(k) + "]";
-    const io::JsonFields c(channels[k], file, where);
-    if (c.string_or("sensor", "gyro") != "gyro") continue;
-    const std::string unit = c.string("deviation_unit");
-    double to_si = 0.0;
-    if (unit == "deg_h") {
-      to_si = 1.0 / kDegHPerRadS;
-    } else if (unit == "rad_s") {
-      to_si = 1.0;
-    } else {
-      c.fail("deviation_unit", "expected deg_h or rad_s for a gyro rate deviation, found '" + unit + "'");
+  for (std::size_t k = 0; k < a.channels.size(); ++k) {
+    const io::AllanFileChannel& c = a.channels[k];
+    if (c.sensor != SensorKind::kGyro) continue;
+    if (a.time_deviation) {
+      throw InputError(file, 0, 0, "channels[" + std::to_string(k) +
+                                       "].deviation_unit: expected deg_h or rad_s for a gyro rate deviation, found '" +
+                                       io::allan_deviation_unit(c.sensor, true, a.si).name + "'");
     }
     AllanChannel ch;
-    ch.label = c.string_or("column", where);
-    const io::Json& pts = c.child("points");
-    for (std::size_t i = 0; i < pts.size(); ++i) {
-      const io::JsonFields p(pts[i], file, where + ".points[" + std::to_string(i) + "]");
-      ch.tau_s.push_back(p.number("tau_s"));
-      ch.dev_rad_s.push_back(p.number(estimator + "_" + unit) * to_si);
-      ch.lo_rad_s.push_back(p.number_or("lo_" + unit, 0.0) * to_si);
-      ch.hi_rad_s.push_back(p.number_or("hi_" + unit, 0.0) * to_si);
+    ch.label = c.column;
+    for (const io::AllanFilePoint& p : c.points) {
+      ch.tau_s.push_back(p.tau_s);
+      ch.dev_rad_s.push_back(p.dev);
+      ch.lo_rad_s.push_back(p.lo);
+      ch.hi_rad_s.push_back(p.hi);
     }
     // `imualign allan --no-intervals` writes lo = hi = 0 (not computed): no bounds to draw.
     if (std::all_of(ch.hi_rad_s.begin(), ch.hi_rad_s.end(), [](double v) { return v == 0.0; })) {
       ch.lo_rad_s.clear();
       ch.hi_rad_s.clear();
     }
-    if (c.has("noise_terms") && channels[k]["noise_terms"].is_object()) {
-      const io::JsonFields t(c.child("noise_terms"), file, where + ".noise_terms");
-      const bool si = unit == "rad_s";
-      const double deg = units::kDegPerRad, h = units::kSecondsPerHour;
-      auto term = [&](const char* si_name, const char* display_name, double display_per_si) {
-        const io::JsonFields v(t.child(si ? si_name : display_name), file, t.path(si ? si_name : display_name));
-        return v.number("value") / (si ? 1.0 : display_per_si);
-      };
-      NoiseTermValues nt;
-      nt.Q_rad = term("quantization_rad", "quantization_deg", deg);
-      nt.N_rad_rts = term("arw_rad_rts", "arw_deg_rthr", deg * 60.0);
-      nt.B_rad_s = term("bias_instability_rad_s", "bias_instability_deg_h", deg * h);
-      nt.K_rad_s_rts = term("rrw_rad_s_rts", "rrw_deg_h_rthr", deg * h * 60.0);
-      nt.R_rad_s2 = term("rate_ramp_rad_s2", "rate_ramp_deg_h2", deg * h * h);
-      ch.terms = nt;
-    }
+    if (c.terms) ch.terms = NoiseTermValues{c.terms->Q.value, c.terms->N.value, c.terms->B.value, c.terms->K.value, c.terms->R.value};
     out.push_back(std::move(ch));
   }
   if (out.empty()) throw InputError(file, 0, 0, "channels: no gyro channel (the report plots gyro Allan deviations)");
