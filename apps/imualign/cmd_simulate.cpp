@@ -143,22 +143,19 @@ int run_simulate(const SimulateFlags& f) {
   progress.finish();
 
   if (!f.truth.empty()) {
-    io::Json t;
-    t["format"] = "imualign-truth";
-    t["version"] = 1;
-    t["imu"] = f.imu;
-    t["seed"] = f.seed;
-    t["sample_rate_hz"] = f.sample_rate_hz;
-    io::write_model(t, o.truth);
-    t["noise"] = {{"arw_deg_rthr", units::rad_rts_to_deg_rthr(o.noise.arw_rad_rts)},
-                  {"bias_instability_deg_h", units::rad_s_to_deg_h(o.noise.bias_instability_rad_s)},
-                  {"rrw_deg_h_rthr", units::rad_s_rts_to_deg_h_rthr(o.noise.rrw_rad_s_rts)},
-                  {"lsb_dps", units::rad_s_to_dps(o.noise.quantization_rad_s)},
-                  {"range_dps", std::isfinite(o.noise.range_rad_s) ? io::Json(units::rad_s_to_dps(o.noise.range_rad_s))
-                                                                   : io::Json(nullptr)}};
-    t["R_actual_commanded"] = io::to_json(o.R_actual_commanded);
-    t["schedule"] = io::schedule_to_json(schedule);
-    io::write_file_atomic(f.truth, io::dump(t));
+    io::SimulationTruth t;
+    t.imu = f.imu;
+    t.seed = f.seed;
+    t.sample_rate_hz = f.sample_rate_hz;
+    t.truth = o.truth;
+    t.arw_rad_rts = o.noise.arw_rad_rts;
+    t.bias_instability_rad_s = o.noise.bias_instability_rad_s;
+    t.rrw_rad_s_rts = o.noise.rrw_rad_s_rts;
+    t.quantization_rad_s = o.noise.quantization_rad_s;
+    t.range_rad_s = o.noise.range_rad_s;
+    t.R_actual_commanded = o.R_actual_commanded;
+    t.schedule = schedule;
+    io::write_file_atomic(f.truth, io::dump(io::truth_file_to_json(t)));
   }
   out.commit();
   std::fprintf(stderr, "simulate: %lld samples over %.3f s at %g Hz%s\n", n, total_s, f.sample_rate_hz,

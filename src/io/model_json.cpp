@@ -1,5 +1,7 @@
 #include "imualign/io/model_json.hpp"
 
+#include <cmath>
+
 #include <Eigen/Dense>
 
 #include "imualign/core/units.hpp"
@@ -59,12 +61,67 @@ TriadModel read_model_file(const std::string& path) {
     m.b_rad_s = cal.gyro->bias_si;
     return m;
   } else if (format == "imualign-truth") {
-    check_format(j, path, format, 1);
+    return truth_file_from_json(j, path).truth;
   } else {
     f.fail("format", "expected \"imualign-truth\" (simulate --truth) or \"imualign-calibration\" (calibrate --out), found " +
                          (format.empty() ? std::string("nothing") : "\"" + format + "\""));
   }
   return read_model(j, path);
+}
+
+Json truth_file_to_json(const SimulationTruth& t) {
+  Json j;
+  j["format"] = "imualign-truth";
+  j["version"] = 1;
+  j["imu"] = t.imu;
+  j["seed"] = t.seed;
+  j["sample_rate_hz"] = t.sample_rate_hz;
+  write_model(j, t.truth);
+  j["noise"] = {{"arw_deg_rthr", units::rad_rts_to_deg_rthr(t.arw_rad_rts)},
+                {"bias_instability_deg_h", units::rad_s_to_deg_h(t.bias_instability_rad_s)},
+                {"rrw_deg_h_rthr", units::rad_s_rts_to_deg_h_rthr(t.rrw_rad_s_rts)},
+                {"lsb_dps", units::rad_s_to_dps(t.quantization_rad_s)},
+                {"range_dps", std::isfinite(t.range_rad_s) ? Json(units::rad_s_to_dps(t.range_rad_s)) : Json(nullptr)}};
+  j["R_actual_commanded"] = to_json(t.R_actual_commanded);
+  if (t.schedule) j["schedule"] = schedule_to_json(*t.schedule);
+  return j;
+}
+
+SimulationTruth truth_file_from_json(const Json& j, const std::string& file) {
+  check_format(j, file, "imualign-truth", 1);
+  const JsonFields f(j, file, "");
+  f.only_keys({"format", "version", "imu", "seed", "sample_rate_hz", "M", "A", "bias_dps", "decomposition", "noise",
+               "R_actual_commanded", "schedule"});
+  SimulationTruth t;
+  t.truth = read_model(j, file);
+  t.imu = f.string_or("imu", "");
+  if (f.has("seed")) {
+    if (!f.child("seed").is_number_unsigned()) f.fail("seed", "expected a non-negative integer");
+    t.seed = f.child("seed").get<unsigned long long>();
+  }
+  t.sample_rate_hz = f.number_or("sample_rate_hz", 0.0);
+  if (f.has("decomposition")) {
+    const JsonFields d(f.child("decomposition"), file, f.path("decomposition"));
+    d.only_keys({"scale", "scale_error_ppm", "axis_to_axis_deg", "axis_to_frame_deg", "rotation_vector_deg", "R_ortho_global",
+                 "phi_deg"});
+  }
+  if (f.has("noise")) {
+    const JsonFields n(f.child("noise"), file, f.path("noise"));
+    n.only_keys({"arw_deg_rthr", "bias_instability_deg_h", "rrw_deg_h_rthr", "lsb_dps", "range_dps"});
+    t.arw_rad_rts = units::deg_rthr_to_rad_rts(n.number_or("arw_deg_rthr", 0.0));
+    t.bias_instability_rad_s = units::deg_h_to_rad_s(n.number_or("bias_instability_deg_h", 0.0));
+    t.rrw_rad_s_rts = units::deg_h_rthr_to_rad_s_rts(n.number_or("rrw_deg_h_rthr", 0.0));
+    t.quantization_rad_s = units::dps_to_rad_s(n.number_or("lsb_dps", 0.0));
+    if (n.has("range_dps") && !n.child("range_dps").is_null()) t.range_rad_s = units::dps_to_rad_s(n.number("range_dps"));
+  }
+  if (f.has("R_actual_commanded")) t.R_actual_commanded = f.matrix3("R_actual_commanded");
+  if (f.has("schedule")) t.schedule = schedule_from_json(f.child("schedule"), file);
+  return t;
+}
+
+SimulationTruth read_truth_file(const std::string& path) {
+  const std::string text = read_file(path);
+  return truth_file_from_json(parse_json(text, path), path);
 }
 
 }  // namespace imualign::io

@@ -111,3 +111,11 @@ bad_input(readers_seg_future_version 1 calibrate --segments-table readers_seg_fu
 bad_input(apply_log_ms 1 apply --in readers_log_ms.csv ":3:1: column 't_s': the median time step is 10 s (0.1 Hz), slower than any inertial log (at most 1 s); are the time stamps in milliseconds? t_s is in seconds")
 bad_input(apply_log_rate_vs_header 1 apply --in readers_log_rate_vs_header.csv ":4:1: column 't_s': the time stamps give 10 Hz (median step 0.1 s) but the header states sample_rate_hz=100 (more than 2 % apart). Fix the header or the time column")
 bad_input(apply_log_gyro_counts 1 apply --in readers_log_counts.csv ":2: column 'gyro_x_dps': every gyro value of the 60 rows is a whole number (largest 4): these look like raw sensor counts, not the unit the column names")
+
+# --- The truth file (simulate --truth) has one strict reader (io::read_truth_file): a
+# misspelt noise key is refused where calibrate --truth and impact --model read it.
+imualign_cli_test(NAME catalogue.readers_truth_unknown_key_calibrate EXIT 1 DEPENDS simulate.default
+  ARGS calibrate --log sim_default.csv --schedule ${six} --truth ${cat_dir}/readers_truth_unknown_key.json --out catalogue_readers_truth_unknown_key_calibrate.out
+  STDERR_HAS "readers_truth_unknown_key.json: noise.bias_instabilty_deg_h: unknown key; noise takes arw_deg_rthr, bias_instability_deg_h, rrw_deg_h_rthr, lsb_dps, range_dps"
+  MUST_NOT_EXIST catalogue_readers_truth_unknown_key_calibrate.out)
+readers_bad(readers_truth_unknown_key 1 impact --model readers_truth_unknown_key.json ": noise.bias_instabilty_deg_h: unknown key" --rate-dps 100,0,0)

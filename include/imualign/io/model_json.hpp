@@ -5,12 +5,15 @@
 //   "decomposition": {"scale": [...], "scale_error_ppm": [...], "axis_to_axis_deg": {"xy","xz","yz"},
 //                     "axis_to_frame_deg": {"x","y","z"}, "rotation_vector_deg": [...],
 //                     "R_ortho_global": [[..]..], "phi_deg": [[..]..]}
+#include <limits>
+#include <optional>
 #include <string>
 
 #include "imualign/core/decomposition.hpp"
 #include "imualign/core/residual_check.hpp"
 #include "imualign/core/sensor_model.hpp"
 #include "imualign/io/json.hpp"
+#include "imualign/io/schedule_file.hpp"
 
 namespace imualign::io {
 
@@ -26,5 +29,29 @@ TriadModel read_model(const Json& j, const std::string& file);
 // kModelCalibrationMaxVersion); anything else is refused by its format key.
 inline constexpr int kModelCalibrationMaxVersion = 3;
 TriadModel read_model_file(const std::string& path);
+
+// The truth file of `simulate --truth` (format "imualign-truth", version 1): what the
+// simulator was told, SI inside; file keys in their units (docs/formats.md):
+//   imu, seed, sample_rate_hz, M, A, bias_dps, decomposition,
+//   noise {arw_deg_rthr, bias_instability_deg_h, rrw_deg_h_rthr, lsb_dps, range_dps (null: none)},
+//   R_actual_commanded, schedule (the schedule file's object).
+// The reader refuses unknown keys; only format, version, M and bias_dps are required (a
+// hand-written truth of a model alone is a truth file too).
+struct SimulationTruth {
+  std::string imu;
+  unsigned long long seed = 0;
+  double sample_rate_hz = 0.0;
+  TriadModel truth;
+  double arw_rad_rts = 0.0;
+  double bias_instability_rad_s = 0.0;
+  double rrw_rad_s_rts = 0.0;
+  double quantization_rad_s = 0.0;
+  double range_rad_s = std::numeric_limits<double>::infinity();  // infinity: no saturation
+  Eigen::Matrix3d R_actual_commanded = Eigen::Matrix3d::Identity();
+  std::optional<sim::RateTableSchedule> schedule;
+};
+Json truth_file_to_json(const SimulationTruth& t);
+SimulationTruth truth_file_from_json(const Json& j, const std::string& file);
+SimulationTruth read_truth_file(const std::string& path);
 
 }  // namespace imualign::io
