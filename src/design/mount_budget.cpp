@@ -211,11 +211,14 @@ const std::vector<InputKey>& mount_keys() {
   return keys;
 }
 
-double whole_number(const io::JsonFields& f, const std::string& key, double fallback, double minimum) {
+// A whole number in [minimum, maximum] (checked before any cast: a value beyond the target
+// type's range must be refused, not converted).
+double whole_number(const io::JsonFields& f, const std::string& key, double fallback, double minimum, double maximum) {
   const double v = f.number_or(key, fallback);
-  if (v != std::floor(v) || v < minimum) {
+  if (v != std::floor(v) || v < minimum || v > maximum) {
     std::ostringstream s;
-    s << "expected a whole number >= " << minimum;
+    s.precision(17);
+    s << "expected a whole number from " << minimum << " to " << maximum << ", found " << v;
     f.fail(key, s.str());
   }
   return v;
@@ -250,9 +253,9 @@ void mount_inputs_from_json(const io::Json& j, const std::string& file, MountGeo
     }
   }
   o.normal_sigmas_per_tolerance = f.number_or("normal_sigmas_per_tolerance", o.normal_sigmas_per_tolerance);
-  o.samples = static_cast<std::size_t>(whole_number(f, "samples", static_cast<double>(o.samples), 100));
-  o.seed = static_cast<std::uint64_t>(whole_number(f, "seed", static_cast<double>(o.seed), 0));
-  o.histogram_bins = static_cast<int>(whole_number(f, "histogram_bins", o.histogram_bins, 1));
+  o.samples = static_cast<std::size_t>(whole_number(f, "samples", static_cast<double>(o.samples), 100, kMaxBudgetSamples));
+  o.seed = static_cast<std::uint64_t>(whole_number(f, "seed", static_cast<double>(o.seed), 0, 9007199254740992.0));  // 2^53
+  o.histogram_bins = static_cast<int>(whole_number(f, "histogram_bins", o.histogram_bins, 1, 1e6));
 }
 
 io::BudgetFile budget_file(const MountBudget& b) {

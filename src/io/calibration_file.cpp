@@ -126,7 +126,7 @@ ResidualCheck check_from_json(const JsonFields& f, const std::string& where) {
     };
     c.tested = boolean("tested", false);
     c.chi2 = r.number_or("chi2", 0.0);
-    c.dof = static_cast<int>(r.number_or("dof", 0.0));
+    c.dof = static_cast<int>(r.integer_or("dof", 0, 0, 1000000000));
     c.p_value = r.number_or("p_value", 1.0);
     c.suspect = boolean("suspect", false);
     c.summary = r.string_or("summary", "");

@@ -445,7 +445,7 @@ void add_segment_residuals_from_json(CalibrationSection& c, const io::Json& j, c
       const std::string where = "segments[" + std::to_string(k) + "]";
       const io::JsonFields s(segs[k], file, where);
       calib::SegmentResidual r;
-      r.step = static_cast<int>(s.number_or("step", static_cast<double>(k + 1))) - 1;
+      r.step = static_cast<int>(s.integer_or("step", static_cast<long long>(k) + 1, 1, 1000000)) - 1;
       r.label = s.string_or("label", "");
       r.residual_rad_s = s.vector3("residual_dps") * units::kRadPerDeg;
       r.sigma_rad_s = s.vector3("sigma_dps") * units::kRadPerDeg;
@@ -454,7 +454,7 @@ void add_segment_residuals_from_json(CalibrationSection& c, const io::Json& j, c
     }
   }
   if (f.has("chi2") && j["chi2"].is_array()) c.chi2 = f.vector3("chi2");  // per axis; rigid writes one number
-  c.dof = static_cast<int>(f.number_or("dof", 0));
+  c.dof = static_cast<int>(f.integer_or("dof", 0, 0, 1000000000));
 }
 
 BudgetSection budget_section(const design::MountBudget& m) {

@@ -119,3 +119,7 @@ imualign_cli_test(NAME catalogue.readers_truth_unknown_key_calibrate EXIT 1 DEPE
   STDERR_HAS "readers_truth_unknown_key.json: noise.bias_instabilty_deg_h: unknown key; noise takes arw_deg_rthr, bias_instability_deg_h, rrw_deg_h_rthr, lsb_dps, range_dps"
   MUST_NOT_EXIST catalogue_readers_truth_unknown_key_calibrate.out)
 readers_bad(readers_truth_unknown_key 1 impact --model readers_truth_unknown_key.json ": noise.bias_instabilty_deg_h: unknown key" --rate-dps 100,0,0)
+
+# --- A count beyond its range is refused before any cast (fuzz_budget_input: samples =
+# 100005e100 was converted to size_t, undefined behaviour).
+readers_bad(readers_budget_samples_huge 1 budget --input readers_budget_samples_huge.toml ": samples: expected a whole number from 100 to 1000000000, found 2000000000" --out catalogue_readers_budget_samples_huge.out)

@@ -49,6 +49,10 @@ enum class ToleranceDistribution { kUniform, kNormal };
 const char* distribution_name(ToleranceDistribution d);            // "uniform", "normal"
 ToleranceDistribution parse_distribution(const std::string& name);  // throws std::invalid_argument
 
+// Most Monte Carlo draws a budget takes (input files and --samples): 1e9 draws already
+// take minutes; beyond that a value is a slip.
+inline constexpr double kMaxBudgetSamples = 1e9;
+
 struct MountBudgetOptions {
   // Monte Carlo draws of every tolerance: uniform over [-tol, tol], or normal with
   // sigma = tol / normal_sigmas_per_tolerance (tolerance = 3 sigma by default). The IMU tilt
@@ -56,7 +60,7 @@ struct MountBudgetOptions {
   // component.
   ToleranceDistribution distribution = ToleranceDistribution::kUniform;
   double normal_sigmas_per_tolerance = 3.0;
-  std::size_t samples = 100000;  // >= 100
+  std::size_t samples = 100000;  // 100 to kMaxBudgetSamples
   std::uint64_t seed = 1;
   std::vector<double> percentiles = {50.0, 90.0, 95.0, 99.0, 99.73};  // in (0, 100]
   int histogram_bins = 40;  // >= 1
