@@ -156,7 +156,7 @@ void bind_core(py::module_& m) {
   m.def(
       "correct_imu_log",
       [](const std::string& in, const std::string& out, const ImuCalibration& c, bool gyro_only, bool accel_only,
-         int decimals) {
+         int decimals, double gravity_check_m_s2) {
         io::ImuCorrection k;
         if (c.gyro && !accel_only) k.gyro = c.gyro->correction();
         if (c.accel && !gyro_only) k.accel = c.accel->correction();
@@ -165,14 +165,17 @@ void bind_core(py::module_& m) {
         k.pass_gyro = accel_only;
         io::CorrectLogOptions o;
         o.decimals = decimals;
+        o.gravity_check_m_s2 = gravity_check_m_s2;
+        o.gravity_hint = "if the log holds a sustained acceleration, skip the check (gravity_check_m_s2=0)";
         o.provenance = "corrected by imualign (Python): f = A_a (a - b_a), omega = A_g (G - b_g - K_ga f)";
         py::gil_scoped_release release;
         return io::correct_imu_log(in, out, k, o).rows;
       },
       py::arg("input_path"), py::arg("output_path"), py::arg("calibration"), py::arg("gyro_only") = false,
-      py::arg("accel_only") = false, py::arg("decimals") = 9,
+      py::arg("accel_only") = false, py::arg("decimals") = 9, py::arg("gravity_check_m_s2") = units::kStandardGravity_m_s2,
       "Streams a log CSV through a whole-IMU calibration (accelerometer first, then the gyro with its "
-      "g-sensitivity; the refusals of `imualign apply` for missing sensors); returns the rows written. "
+      "g-sensitivity; the refusals of `imualign apply` for missing sensors, and its units check of the "
+      "accelerometer against gravity unless gravity_check_m_s2=0); returns the rows written. "
       "Unlike `apply`, it does not refuse suspect or ill-conditioned calibrations: check calibration.suspect()");
 
   // Calibration files (compatibility view: gyro model and accelerometer model).

@@ -22,6 +22,7 @@ struct ApplyFlags {
   bool quiet = false;
   bool gyro_only = false, accel_only = false;
   bool allow_suspect = false, force = false;
+  bool skip_gravity_check = false;
 };
 
 // Issue 12 item 5: a correction that amplifies noise without bound, or mirrors the axes,
@@ -81,6 +82,7 @@ int run_apply(const ApplyFlags& f) {
   }
   io::CorrectLogOptions o;
   o.decimals = f.decimals;
+  if (f.skip_gravity_check) o.gravity_check_m_s2 = 0.0;
   o.provenance = "corrected by imualign apply: " + what + " with " + f.calibration + " (sha256 " +
                  io::sha256_file_hex(f.calibration) + ", frame " + cal.frame + ")";
   if (f.gyro_only) o.provenance += "; accelerometer columns copied UNCORRECTED (--gyro-only)";
@@ -112,7 +114,10 @@ Subcommand add_apply(CLI::App& root) {
       "accelerometer columns needs a file with an accelerometer block (or --gyro-only, which copies them\n"
       "uncorrected and says so in the output's comment line); a file's sensor the log lacks is refused.\n"
       "A SUSPECT file needs --allow-suspect; a correction with condition number above 1e3 or det(M) < 0\n"
-      "needs --force. Streams in bounded memory; the output appears only when complete.\n"
+      "needs --force. The log is screened as calibrate reads logs: the stated sample rate, the time step, raw\n"
+      "counts, and the corrected accelerometer's median |f| within 20 % of g over the first 4097 rows\n"
+      "(--skip-gravity-check for a log under sustained acceleration). Streams in bounded memory; the output\n"
+      "appears only when complete.\n"
       "Example:\n  imualign apply --calibration cal.json --in flight.csv --out flight_corrected.csv");
   app->add_option("--calibration", f->calibration, "Calibration file (any method; versions 1 to 3)")->required()->check(CLI::ExistingFile);
   app->add_option("--in", f->in, "Input log CSV")->required();
@@ -122,6 +127,9 @@ Subcommand add_apply(CLI::App& root) {
   app->add_flag("--accel-only", f->accel_only, "Correct the accelerometer only; copy gyro columns UNCORRECTED");
   app->add_flag("--allow-suspect", f->allow_suspect, "Apply a calibration marked SUSPECT");
   app->add_flag("--force", f->force, "Apply a correction with condition number above 1e3 or det(M) < 0");
+  app->add_flag("--skip-gravity-check", f->skip_gravity_check,
+                "Correct accelerometer columns whose median |f| (first 4097 rows) is not within 20 % of g "
+                "(a log under sustained acceleration); without it such a log is refused as a unit slip");
   app->add_flag("-q,--quiet", f->quiet, "No progress bar");
   return {app, [f] { return run_apply(*f); }};
 }

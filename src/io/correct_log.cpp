@@ -1,4 +1,5 @@
 #include "imualign/io/correct_log.hpp"
+#include "imualign/io/imu_log.hpp"
 
 #include "imualign/core/imu_correction.hpp"
 
@@ -315,6 +316,7 @@ CorrectLogStats correct_imu_log(const std::string& input_path, const std::string
     // their lines, and the raw-count screens of the corrected sensors.
     std::vector<double> screen_t;
     std::vector<std::size_t> screen_line;
+    std::vector<Eigen::Vector3d> screen_f;  // the first rows' specific force, m/s^2
     RawCountScreen gyro_counts, accel_counts;
   };
   const auto overflow = [&](RowParser& rp, std::size_t line, const char* p, const std::array<std::size_t, 6>& cols, int n) {
@@ -341,6 +343,7 @@ CorrectLogStats correct_imu_log(const std::string& input_path, const std::string
     r.first_line = line + 1;
     r.screen_t.clear();
     r.screen_line.clear();
+    r.screen_f.clear();
     r.gyro_counts = {};
     r.accel_counts = {};
     while (p < stop) {
@@ -365,6 +368,7 @@ CorrectLogStats correct_imu_log(const std::string& input_path, const std::string
         const Eigen::Vector3d a(rp.number(ax, line, p), rp.number(ay, line, p), rp.number(az, line, p));
         if (r.accel_counts.all_whole) r.accel_counts.add((a * acc.to_m_s2) * (1.0 / acc.to_m_s2));  // as the reader
         else ++r.accel_counts.rows;
+        if (r.screen_f.size() <= kScreeningSteps) r.screen_f.push_back(a * acc.to_m_s2);
         f = column_order_product(correction.accel->A, a - ba_file);  // f = A_a (a - b_a), core/imu_correction.hpp
         if (!f.allFinite()) overflow(rp, line, p, {ax, ay, az, 0, 0, 0}, 3);
         outv.tail<3>() = f;
@@ -450,6 +454,9 @@ CorrectLogStats correct_imu_log(const std::string& input_path, const std::string
         screen.screen_t.push_back(h.screen_t[i]);
         screen.screen_line.push_back(h.screen_line[i]);
       }
+      for (std::size_t i = 0; i < h.screen_f.size() && screen.screen_f.size() <= kScreeningSteps; ++i) {
+        screen.screen_f.push_back(h.screen_f[i]);
+      }
       screen.gyro_counts.merge(h.gyro_counts);
       screen.accel_counts.merge(h.accel_counts);
     }
@@ -465,6 +472,16 @@ CorrectLogStats correct_imu_log(const std::string& input_path, const std::string
   const std::size_t first_row_line = screen.screen_line.empty() ? 0 : screen.screen_line.front();
   if (do_gyro) screen.gyro_counts.check(input_path, first_row_line, "gyro", layout.columns[layout.gyro_columns[0]]);
   if (do_accel) screen.accel_counts.check(input_path, first_row_line, "accelerometer", layout.columns[acc.columns[0]]);
+  if (do_accel) {
+    ImuLogReadOptions ro;
+    ro.gravity_check_m_s2 = options.gravity_check_m_s2;
+    ro.gravity_tolerance = options.gravity_tolerance;
+    ro.standard_gravity_m_s2 = correction.standard_gravity_m_s2;
+    const std::string& first = layout.columns[acc.columns[0]];  // accel_x_<unit>
+    check_accel_samples_against_gravity(std::move(screen.screen_f), input_path, first_row_line, ro,
+                                        "accel_*" + first.substr(std::string("accel_x").size()), 1.0 / acc.to_m_s2,
+                                        options.gravity_hint);
+  }
   out.commit();
   stats.bytes_out = bytes_out;
   return stats;

@@ -224,10 +224,19 @@ ImuLog read_imu_csv(const std::string& path, const ImuLogReadOptions& options) {
 
 void check_accel_against_gravity(const ImuLog& log, const ImuLogReadOptions& options, const std::string& columns,
                                  double si_to_file) {
+  const std::size_t n = std::min(log.accel_m_s2.size(), kScreeningSteps + 1);
+  check_accel_samples_against_gravity(std::vector<Eigen::Vector3d>(log.accel_m_s2.begin(), log.accel_m_s2.begin() + static_cast<std::ptrdiff_t>(n)),
+                                      log.path, log.line.empty() ? 0 : log.line.front(), options, columns, si_to_file,
+                                      "if the local gravity differs, give it (--gravity-m-s2)");
+}
+
+void check_accel_samples_against_gravity(std::vector<Eigen::Vector3d> accel_m_s2, const std::string& file, std::size_t line,
+                                         const ImuLogReadOptions& options, const std::string& columns, double si_to_file,
+                                         const std::string& hint) {
   const double g = options.gravity_check_m_s2;
-  if (!(g > 0) || log.accel_m_s2.empty()) return;
-  std::vector<double> norm(log.accel_m_s2.size());
-  for (std::size_t i = 0; i < norm.size(); ++i) norm[i] = log.accel_m_s2[i].norm();
+  if (!(g > 0) || accel_m_s2.empty()) return;
+  std::vector<double> norm(accel_m_s2.size());
+  for (std::size_t i = 0; i < norm.size(); ++i) norm[i] = accel_m_s2[i].norm();
   const auto mid = norm.begin() + static_cast<std::ptrdiff_t>(norm.size() / 2);
   std::nth_element(norm.begin(), mid, norm.end());
   const double median = *mid;
@@ -259,8 +268,8 @@ void check_accel_against_gravity(const ImuLog& log, const ImuLogReadOptions& opt
     msg << ": the values are neither m/s^2, g nor mg (raw counts, " << in_file
         << " per g?): convert them with the sensor's scale factor";
   }
-  msg << "; if the local gravity differs, give it (--gravity-m-s2)";
-  throw InputError(log.path, log.line.empty() ? 0 : log.line.front(), 0, msg.str());
+  msg << "; " << hint;
+  throw InputError(file, line, 0, msg.str());
 }
 
 ImuLog read_imu_tk_pair(const std::string& accel_path, const std::string& gyro_path, const ImuLogReadOptions& options) {

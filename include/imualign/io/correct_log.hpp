@@ -20,6 +20,13 @@ struct CorrectLogOptions {
   int decimals = 9;                  // digits after the point of the corrected rates
   std::string provenance;            // text of the added comment line ("" for none)
   std::function<void(std::uint64_t bytes_done, std::uint64_t bytes_total)> progress;  // optional
+  // Units check of the accelerometer columns it corrects, as the IMU log reader makes it
+  // (io/imu_log.hpp): the median |f| of the first rows within gravity_tolerance of
+  // gravity_check_m_s2, or the log is refused with the unit its values look like. 0
+  // disables it (a log under sustained acceleration: a centrifuge, a launch).
+  double gravity_check_m_s2 = 9.80665;
+  double gravity_tolerance = 0.2;
+  std::string gravity_hint = "if the log holds a sustained acceleration (a centrifuge, a launch), skip the check (apply --skip-gravity-check)";
 };
 
 struct CorrectLogStats {

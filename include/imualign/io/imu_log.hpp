@@ -61,9 +61,16 @@ ImuLog read_imu_tk_pair(const std::string& accel_path, const std::string& gyro_p
                         const ImuLogReadOptions& options = {});
 
 // The units check above; `columns` names the columns for the message and si_to_file
-// turns m/s^2 back into the file's unit.
+// turns m/s^2 back into the file's unit. It takes the median |f| of the first
+// kScreeningSteps + 1 samples (io/gyro_log.hpp), as apply does while it streams, so both
+// accept the same logs.
 void check_accel_against_gravity(const ImuLog& log, const ImuLogReadOptions& options, const std::string& columns,
                                  double si_to_file);
+// The same check on samples already screened (m/s^2; `line` the first one's line); `hint`
+// ends the message (how to give another gravity, or to skip the check).
+void check_accel_samples_against_gravity(std::vector<Eigen::Vector3d> accel_m_s2, const std::string& file, std::size_t line,
+                                         const ImuLogReadOptions& options, const std::string& columns, double si_to_file,
+                                         const std::string& hint);
 
 // Checks (or rebuilds, per options) the time column of a log already filled in.
 void finish_imu_time(ImuLog& log, const ImuLogReadOptions& options);
