@@ -70,12 +70,6 @@ std::optional<AllanFileCrossing> crossing_from_json(const JsonFields& parent, co
   return AllanFileCrossing{c.number("tau_s"), c.number("grid_tau_s"), c.number("dev_at_grid_" + rate.name) / rate.from_si};
 }
 
-bool boolean(const JsonFields& f, const std::string& key) {
-  const Json& v = f.child(key);
-  if (!v.is_boolean()) f.fail(key, "expected true or false, found " + v.dump());
-  return v.get<bool>();
-}
-
 }  // namespace
 
 AllanUnit allan_deviation_unit(SensorKind sensor, bool time_deviation, bool si) {
@@ -254,7 +248,7 @@ AllanFile allan_file_from_json(const Json& j, const std::string& file) {
         v.only_keys({"value", "sigma", "at_bound"});
         out[i]->value = v.number("value") / tu.from_si[i];
         out[i]->sigma = v.number("sigma") / tu.from_si[i];
-        out[i]->at_bound = boolean(v, "at_bound");
+        out[i]->at_bound = v.boolean("at_bound");
         if (out[i]->value < 0.0 || out[i]->sigma < 0.0) v.fail("value", "expected a value and sigma >= 0");
       }
       terms.reduced_chi2 = t.number("reduced_chi2");

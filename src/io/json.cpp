@@ -188,6 +188,23 @@ long long JsonFields::integer(const std::string& key, long long lo, long long hi
   return i;
 }
 
+bool JsonFields::boolean(const std::string& key) const {
+  const Json& v = child(key);
+  if (!v.is_boolean()) fail(key, "expected true or false, found " + v.dump());
+  return v.get<bool>();
+}
+
+std::vector<std::string> JsonFields::strings(const std::string& key) const {
+  const Json& a = child(key);
+  std::vector<std::string> out;
+  if (!a.is_array()) fail(key, "expected an array of strings");
+  for (const Json& s : a) {
+    if (!s.is_string()) fail(key, "expected an array of strings");
+    out.push_back(s.get<std::string>());
+  }
+  return out;
+}
+
 long long JsonFields::integer_or(const std::string& key, long long fallback, long long lo, long long hi) const {
   return has(key) ? integer(key, lo, hi) : fallback;
 }

@@ -38,23 +38,6 @@ double bound_rad(const JsonFields& f, const std::string& key) {
   return units::deg_to_rad(v);
 }
 
-bool boolean(const JsonFields& f, const std::string& key) {
-  const Json& v = f.child(key);
-  if (!v.is_boolean()) f.fail(key, "expected true or false, found " + v.dump());
-  return v.get<bool>();
-}
-
-std::vector<std::string> strings(const JsonFields& f, const std::string& key) {
-  const Json& a = f.child(key);
-  std::vector<std::string> out;
-  if (!a.is_array()) f.fail(key, "expected an array of strings");
-  for (const Json& s : a) {
-    if (!s.is_string()) f.fail(key, "expected an array of strings");
-    out.push_back(s.get<std::string>());
-  }
-  return out;
-}
-
 }  // namespace
 
 Json impact_file_to_json(const ImpactFile& r) {
@@ -84,7 +67,7 @@ ImpactFile impact_file_from_json(const Json& j, const std::string& file) {
   top.only_keys({"format", "version", "misalignment_source", "maneuver", "worst_over_direction", "reported" + u, "error" + u,
                  "on_axis_error" + u, "cross_axis_error" + u, "cross_axis_total" + u, "note"});
   r.misalignment_source = top.string("misalignment_source");
-  r.worst_over_direction = boolean(top, "worst_over_direction");
+  r.worst_over_direction = top.boolean("worst_over_direction");
   const double s = units::kRadPerDeg;
   r.reported = top.vector3("reported" + u) * s;
   r.error = top.vector3("error" + u) * s;
@@ -160,7 +143,7 @@ AllowableFile allowable_file_from_json(const Json& j, const std::string& file) {
     a.combined_rad(i) = bound_rad(comb, kAxis[i]);
   }
   a.combined_all_rad = bound_rad(top, "combined_all_deg");
-  a.notes = strings(top, "notes");
+  a.notes = top.strings("notes");
   return a;
 }
 

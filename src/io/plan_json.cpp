@@ -28,17 +28,6 @@ PlanAngles angles_from(const JsonFields& parent, const std::string& key) {
   return out;
 }
 
-std::vector<std::string> strings(const JsonFields& f, const std::string& key) {
-  const Json& a = f.child(key);
-  std::vector<std::string> out;
-  if (!a.is_array()) f.fail(key, "expected an array of strings");
-  for (const Json& s : a) {
-    if (!s.is_string()) f.fail(key, "expected an array of strings");
-    out.push_back(s.get<std::string>());
-  }
-  return out;
-}
-
 }  // namespace
 
 Json plan_file_to_json(const PlanFile& p) {
@@ -117,7 +106,7 @@ PlanFile plan_file_from_json(const Json& j, const std::string& file) {
     out.worst_ratio_observed_predicted = v.number("worst_ratio_observed_predicted");
     p.verify = out;
   }
-  p.notes = strings(top, "notes");
+  p.notes = top.strings("notes");
   return p;
 }
 

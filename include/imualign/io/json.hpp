@@ -34,6 +34,8 @@ class JsonFields {
   std::string string_or(const std::string& key, const std::string& fallback) const;
   Eigen::Vector3d vector3(const std::string& key) const;
   Eigen::Matrix3d matrix3(const std::string& key) const;
+  bool boolean(const std::string& key) const;                   // true or false
+  std::vector<std::string> strings(const std::string& key) const;  // an array of strings
   // A JSON integer (no fraction, no exponent: 3, not 3.0 or 3e0) in [lo, hi].
   long long integer(const std::string& key, long long lo, long long hi) const;
   long long integer_or(const std::string& key, long long fallback, long long lo, long long hi) const;
