@@ -1,5 +1,7 @@
 #include "imualign/calib/accel_static.hpp"
 
+#include "imualign/core/num_diff.hpp"
+
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
@@ -487,14 +489,7 @@ AccelCalibration least_squares(const std::vector<StaticInterval>& poses, const A
 
 void set_accel_parameters(AccelCalibration& r, const Eigen::Matrix<double, 9, 1>& p,
                           const Eigen::Matrix<double, 9, 9>& cov9, const std::vector<double>& pose_sigma_m_s2) {
-  Eigen::Matrix<double, 12, 9> G;
-  for (int c = 0; c < 9; ++c) {
-    const double h = 1e-7 * std::max(1.0, std::fabs(p(c)));
-    Params9 pp = p, pm = p;
-    pp(c) += h;
-    pm(c) -= h;
-    G.col(c) = (model_vector(pp) - model_vector(pm)) / (2.0 * h);
-  }
+  const Eigen::Matrix<double, 12, 9> G = central_difference_jacobian([](const Params9& x) { return model_vector(x); }, p);
   const Eigen::Matrix<double, 12, 1> v = model_vector(p);
   for (int i = 0; i < 9; ++i) r.estimate.M(i / 3, i % 3) = v(i);
   r.estimate.bias_si = v.tail<3>();

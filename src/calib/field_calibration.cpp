@@ -1,5 +1,7 @@
 #include "imualign/calib/field_calibration.hpp"
 
+#include "imualign/core/num_diff.hpp"
+
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
@@ -551,14 +553,9 @@ std::pair<double, double> predicted_residual(const AccelCalibration& a, const Ei
   Eigen::Matrix<double, 12, 1> q;
   for (int i = 0; i < 9; ++i) q(i) = a.estimate.M(i / 3, i % 3);
   q.tail<3>() = a.estimate.bias_si;
-  Eigen::Matrix<double, 12, 1> grad;
-  for (int c = 0; c < 12; ++c) {
-    const double h = 1e-7 * std::max(1.0, std::fabs(q(c)));
-    auto qp = q, qm = q;
-    qp(c) += h;
-    qm(c) -= h;
-    grad(c) = (norm_at(qp) - norm_at(qm)) / (2.0 * h);
-  }
+  const Eigen::Matrix<double, 12, 1> grad =
+      central_difference_jacobian([&](const Eigen::Matrix<double, 12, 1>& x) { return Eigen::Matrix<double, 1, 1>(norm_at(x)); }, q)
+          .transpose();
   return {norm_at(q) - g, std::max(0.0, grad.dot(a.estimate.covariance * grad))};
 }
 
